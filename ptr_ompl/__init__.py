@@ -1,14 +1,28 @@
 """ptr_ompl: Post Triangular Rewiring and other path post-processors for OMPL.
 
-The pure algorithm is :func:`post_triangular_rewiring`; :class:`PostTriangularRewiring`
-applies it to an ``og.PathGeometric`` in place; :class:`PolygonMap` is a polygon
-world behind exact OMPL checkers, and :func:`load_map` loads the paper's maps.
+The package is built in layers, each importing only the ones below it
+(``docs/architecture.md``):
+
+* :mod:`ptr_ompl.algorithms`: the pure algorithms (:func:`post_triangular_rewiring`, ...);
+* :mod:`ptr_ompl.maps`: :class:`PolygonMap`, its file format, :func:`load_map`;
+* :mod:`ptr_ompl.adapters`: the OMPL glue (exact checkers, path conversion, seeding);
+* :mod:`ptr_ompl.postprocessors`: :class:`PostTriangularRewiring` and the others, on ``og.PathGeometric``;
+* :mod:`ptr_ompl.plotting`, :mod:`ptr_ompl.benchmark`, :mod:`ptr_ompl.tools` and :mod:`ptr_ompl.cli` on top.
+
+``import ptr_ompl`` loads the first four (and OMPL); the benchmark, the tools
+and plotting load only when imported.
 """
 
 from .errors import MapError, ParameterError, PathError, PtrOmplError, StateSpaceError
-from .polygon_map import PolygonMap, bundled_map_names, load_map
-from .rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
-from .ompl_adapters import (
+from .algorithms import (
+    RewireStats,
+    homotopic_shortest_path,
+    homotopic_shortest_path_length,
+    post_triangular_rewiring,
+    post_triangular_rewiring_batched,
+)
+from .maps import PolygonMap, bundled_map_names, load_map, shortest_path, shortest_path_length
+from .adapters import (
     PolygonMotionValidator,
     PolygonValidityChecker,
     make_simple_setup,
@@ -16,13 +30,18 @@ from .ompl_adapters import (
     path_to_array,
     seed_ompl,
 )
-from .shortest_path import shortest_path, shortest_path_length
-from .homotopy import homotopic_shortest_path, homotopic_shortest_path_length
-from .homotopy_ompl import HomotopicShortestPath  # registers "HomotopicShortestPath"
-from .interpolation_ompl import BidirectionalInterpolation, MidpointInterpolation, VertexPulling  # register themselves
-from .postprocessors import POST_PROCESSORS, PathPostProcessor, PostTriangularRewiring, register_post_processor
+from .postprocessors import (  # importing the package registers every post-processor
+    POST_PROCESSORS,
+    BidirectionalInterpolation,
+    HomotopicShortestPath,
+    MidpointInterpolation,
+    PathPostProcessor,
+    PostTriangularRewiring,
+    VertexPulling,
+    register_post_processor,
+)
 
-__version__ = "0.1.0"
+from .version import __version__
 
 __all__ = [
     "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError",

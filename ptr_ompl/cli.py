@@ -43,8 +43,8 @@ def _run_demo(args):
     from ompl import geometric as og
     from ompl import util as ou
 
-    from .ompl_adapters import seed_ompl
-    from .polygon_map import load_map
+    from .adapters import seed_ompl
+    from .maps import load_map
     from .postprocessors import PostTriangularRewiring
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)

@@ -18,7 +18,7 @@ from typing import NamedTuple
 import numpy as np
 
 from .errors import ParameterError
-from .polygon_map import PolygonMap, bundled_map_names, load_map
+from .maps import PolygonMap, bundled_map_names, load_map
 
 __all__ = [
     "MapArtists",
@@ -65,7 +65,7 @@ def _axes(ax):
 
 
 def plot_map(world, ax=None):
-    """Draw a :class:`~ptr_ompl.polygon_map.PolygonMap`: free space, obstacles, start and goal.
+    """Draw a :class:`~ptr_ompl.maps.polygon_map.PolygonMap`: free space, obstacles, start and goal.
 
     Parameters
     ----------
@@ -114,7 +114,7 @@ def plot_map(world, ax=None):
 def _points(points):
     """An ``(n, 2)`` float array from points or an ``og.PathGeometric``; raise on anything else."""
     if hasattr(points, "getStates"):
-        from .ompl_adapters import path_to_array  # OMPL only when an OMPL path is given
+        from .adapters import path_to_array  # OMPL only when an OMPL path is given
 
         points = path_to_array(points)
     try:

@@ -12,8 +12,8 @@ import numpy as np
 import pytest
 
 from ptr_ompl import ParameterError, PolygonMap, load_map
-from ptr_ompl.bench_report import format_tables, map_targets, summarize_map
-from ptr_ompl.bench_trials import OMPL_METHODS, available_methods, check_methods, method_seed
+from ptr_ompl.benchmark.report import format_tables, map_targets, summarize_map
+from ptr_ompl.benchmark.trials import OMPL_METHODS, available_methods, check_methods, method_seed
 from ptr_ompl.benchmark import run_benchmark, write_json
 from ptr_ompl.cli import main
 

@@ -30,7 +30,7 @@ TIMEOUT = 300  # seconds; the CLI examples start a dozen interpreters on a share
 
 def registered_post_processors():
     """``POST_PROCESSORS`` after importing every ptr_ompl module, so that every one has registered."""
-    for info in pkgutil.iter_modules(ptr_ompl.__path__, "ptr_ompl."):
+    for info in pkgutil.walk_packages(ptr_ompl.__path__, "ptr_ompl."):
         if not info.name.endswith("__main__"):
             importlib.import_module(info.name)
     return dict(ptr_ompl.POST_PROCESSORS)

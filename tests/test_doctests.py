@@ -8,7 +8,7 @@ import pytest
 
 import ptr_ompl
 
-MODULES = sorted(m.name for m in pkgutil.iter_modules(ptr_ompl.__path__, "ptr_ompl.")
+MODULES = sorted(m.name for m in pkgutil.walk_packages(ptr_ompl.__path__, "ptr_ompl.")
                  if not m.name.endswith("__main__"))
 
 
@@ -21,6 +21,6 @@ def test_docstring_examples(name):
 
 def test_installed_package_carries_its_maps():
     # Bundled maps must load from wherever ptr_ompl is imported (a wheel install has no maps/ beside it).
-    from ptr_ompl.polygon_map import _bundled_dir
+    from ptr_ompl.maps.loading import bundled_dir
 
-    assert sorted(p.name for p in _bundled_dir().glob("*.json")) == [f"map{i}.json" for i in range(1, 5)]
+    assert sorted(p.name for p in bundled_dir().glob("*.json")) == [f"map{i}.json" for i in range(1, 5)]

@@ -54,7 +54,7 @@ from ompl import util as ou
 from ptr_ompl import cli
 from ptr_ompl import (MapError, ParameterError, PathError, PolygonMap, PostTriangularRewiring, PtrOmplError,
                       StateSpaceError, load_map)
-from ptr_ompl.ompl_adapters import path_from_array, path_to_array
+from ptr_ompl.adapters import path_from_array, path_to_array
 from fuzz.fuzz_postprocessors import is_subsequence
 
 ou.setLogLevel(ou.LogLevel.LOG_ERROR)

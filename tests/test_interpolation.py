@@ -16,24 +16,21 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ptr_ompl import POST_PROCESSORS, ParameterError, PolygonMap, StateSpaceError
-from ptr_ompl.interpolation import (
-    DEFAULT_MIDPOINT_TOLERANCE,
-    DEFAULT_TOLERANCE,
-    bidirectional_interpolation,
+from ptr_ompl.algorithms.dense_jumps import dense_jumps
+from ptr_ompl.algorithms.midpoint import DEFAULT_MIDPOINT_TOLERANCE, bidirectional_interpolation, midpoint_interpolation
+from ptr_ompl.algorithms.primitives import (
+    Geometry,
     connect_each,
     distance_each,
     euclidean_distance_many,
     linear_interpolate,
     linear_interpolate_many,
-    midpoint_interpolation,
-    _dense_jumps,
-    _Geometry,
-    pull_vertices,
-    shortest_subsequence,
 )
-from ptr_ompl.interpolation_ompl import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
-from ptr_ompl.ompl_adapters import path_from_array, path_to_array, seed_ompl
-from ptr_ompl.rewiring import RewireStats, post_triangular_rewiring
+from ptr_ompl.algorithms.subsequence import shortest_subsequence
+from ptr_ompl.algorithms.vertex_pulling import DEFAULT_TOLERANCE, pull_vertices
+from ptr_ompl.postprocessors.interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
+from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
+from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring
 from worlds import polyline_length, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
@@ -293,14 +290,14 @@ OVER_THE_PEBBLE = [(10.0, 50.0), (20.0, 80.0), (35.0, 95.0), (50.0, 97.0), (65.0
 
 
 def pebble_geometry(stats=None):
-    return _Geometry(segment_test(PEBBLE), linear_interpolate, math.dist, None, linear_interpolate_many,
+    return Geometry(segment_test(PEBBLE), linear_interpolate, math.dist, None, linear_interpolate_many,
                      euclidean_distance_many, stats if stats is not None else RewireStats())
 
 
 def test_dense_jumps_cut_the_legs_and_jump_between_the_cuts():
     points = list(OVER_THE_PEBBLE)
     stats = RewireStats()
-    result = _dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 400, 2)
+    result = dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 400, 2)
     assert result is not None
     assert result[0] is points[0] and result[-1] is points[-1]
     assert PEBBLE.path_free(result)
@@ -314,18 +311,18 @@ def test_dense_jumps_keep_to_the_bound_and_the_limits():
     straight = math.dist(points[0], points[-1])
     stats = RewireStats()
     # nothing can beat the straight line: no jump is hopeful, none is tested
-    assert _dense_jumps(points, pebble_geometry(stats), straight, 32, 400, 2) is None
+    assert dense_jumps(points, pebble_geometry(stats), straight, 32, 400, 2) is None
     assert stats.checks == 0
     # jumps must pass more input points than there are
-    assert _dense_jumps(points, pebble_geometry(), polyline_length(points), 32, 400, len(points)) is None
+    assert dense_jumps(points, pebble_geometry(), polyline_length(points), 32, 400, len(points)) is None
     # at most dense_pairs tests
     stats = RewireStats()
-    _dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 3, 2)
+    dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 3, 2)
     assert stats.checks <= 3 + len(points) + 6
     # a path with many points where a shorter path could pass: the step is skipped
     many = [(10.0 + 80.0 * k / 40, 50.0 + 30.0 * math.sin(math.pi * k / 40)) for k in range(41)]
     stats = RewireStats()
-    assert _dense_jumps(many, pebble_geometry(stats), polyline_length(many), 32, 400, 2) is None
+    assert dense_jumps(many, pebble_geometry(stats), polyline_length(many), 32, 400, 2) is None
     assert stats.checks == 0
 
 

@@ -10,7 +10,7 @@ import pytest
 import shapely
 
 from ptr_ompl import PolygonMap, bundled_map_names, load_map
-from ptr_ompl.polygon_map import _bundled_dir
+from ptr_ompl.maps.loading import bundled_dir
 
 PAPER_MAPS = ["map1", "map2", "map3", "map4"]
 
@@ -56,7 +56,7 @@ def test_file_round_trip_is_unchanged(world, tmp_path):
     again = PolygonMap.from_file(copy_file)
     assert again.to_dict() == world.to_dict()
     # the bundled file is exactly what to_file writes: the canonical layout
-    bundled = (_bundled_dir() / f"{world.name}.json").read_text(encoding="utf-8")
+    bundled = (bundled_dir() / f"{world.name}.json").read_text(encoding="utf-8")
     assert copy_file.read_text(encoding="utf-8") == bundled
 
 

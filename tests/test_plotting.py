@@ -102,7 +102,7 @@ class TestPlotPath:
         assert len(plot_path([[3, 4]], ax).get_xydata()) == 1
 
     def test_ompl_path_is_accepted(self, world, ax):
-        from ptr_ompl.ompl_adapters import path_from_array
+        from ptr_ompl.adapters import path_from_array
 
         ss = world.simple_setup()
         points = [(10, 10), (30, 70), (90, 70)]
@@ -162,7 +162,7 @@ def test_bundled_map_draws_every_obstacle(ax):
 
 
 def test_importing_ptr_ompl_and_plotting_does_not_import_matplotlib():
-    code = ("import sys, ptr_ompl, ptr_ompl.plotting, ptr_ompl.calibration; "
+    code = ("import sys, ptr_ompl, ptr_ompl.plotting, ptr_ompl.tools.calibration; "
             "print('matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"

@@ -11,7 +11,7 @@ from ompl import util as ou
 
 import ptr_ompl
 from ptr_ompl import PathError, PolygonMap, PostTriangularRewiring, StateSpaceError, post_triangular_rewiring
-from ptr_ompl.ompl_adapters import path_from_array, path_to_array
+from ptr_ompl.adapters import path_from_array, path_to_array
 from worlds import polyline_length, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)

@@ -1,4 +1,4 @@
-"""ptr_ompl.reliability: the trap's worlds and counts, the worst case of PTR's passes, the long run."""
+"""ptr_ompl.tools.reliability: the trap's worlds and counts, the worst case of PTR's passes, the long run."""
 
 import re
 import subprocess
@@ -9,9 +9,10 @@ import pytest
 from ompl import util as ou
 
 from ptr_ompl import ParameterError, PostTriangularRewiring, RewireStats, post_triangular_rewiring
-from ptr_ompl.ompl_adapters import path_from_array, path_to_array
-from ptr_ompl.reliability import (DEFAULT_RESOLUTION, SIMPLIFIERS, VALIDATORS, dense_path, discrete_space_information,
-                                  fan_world, plan_exact_path, scaling, thin_wall_world, trap)
+from ptr_ompl.adapters import path_from_array, path_to_array
+from ptr_ompl.tools.reliability import SIMPLIFIERS, VALIDATORS, trap
+from ptr_ompl.tools.scaling import dense_path, scaling
+from ptr_ompl.tools.worlds import DEFAULT_RESOLUTION, discrete_space_information, fan_world, plan_exact_path, thin_wall_world
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
@@ -99,7 +100,7 @@ def test_scaling_routes_agree():
 
 
 def test_longrun_keeps_memory_flat_and_leaks_nothing():
-    run = subprocess.run([sys.executable, "-m", "ptr_ompl.reliability", "longrun", "--cycles", str(LONGRUN_CYCLES)],
+    run = subprocess.run([sys.executable, "-m", "ptr_ompl.tools.reliability", "longrun", "--cycles", str(LONGRUN_CYCLES)],
                          capture_output=True, text=True, timeout=600)
     assert run.returncode == 0, run.stdout[-2000:] + run.stderr[-2000:]
     assert "nanobind: leaked" not in run.stderr
@@ -113,7 +114,7 @@ def test_longrun_keeps_memory_flat_and_leaks_nothing():
 
 @pytest.mark.parametrize("args", [["trap", "--trials", "0"], ["longrun", "--cycles", "-5"], ["nothing"]])
 def test_bad_arguments_exit_2(args):
-    run = subprocess.run([sys.executable, "-m", "ptr_ompl.reliability", *args], capture_output=True, text=True,
+    run = subprocess.run([sys.executable, "-m", "ptr_ompl.tools.reliability", *args], capture_output=True, text=True,
                          timeout=120)
     assert run.returncode == 2
     assert "Traceback" not in run.stderr

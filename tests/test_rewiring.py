@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ptr_ompl.rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
+from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
 from worlds import polyline_length, worlds_with_paths
 
 

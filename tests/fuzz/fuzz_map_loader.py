@@ -29,7 +29,7 @@ from fuzz.budget import EXAMPLES_PER_ROUND, fuzz_seconds, run_for  # noqa: E402
 from worlds import obstacles  # noqa: E402
 
 from ptr_ompl import MapError, PolygonMap  # noqa: E402
-from ptr_ompl.polygon_map import FORMAT_NAME  # noqa: E402
+from ptr_ompl.maps import FORMAT_NAME  # noqa: E402
 
 DEFAULT_SECONDS = 4.0
 FIELDS = ("format", "version", "name", "description", "width", "height", "step", "start", "goal", "obstacles")

@@ -44,7 +44,7 @@ from ompl import util as ou  # noqa: E402
 
 import ptr_ompl  # noqa: E402
 from ptr_ompl import PolygonMap, PostTriangularRewiring, PtrOmplError  # noqa: E402
-from ptr_ompl.ompl_adapters import path_from_array, path_to_array  # noqa: E402
+from ptr_ompl.adapters import path_from_array, path_to_array  # noqa: E402
 
 DEFAULT_SECONDS = 8.0
 LENGTH_TOLERANCE = 1e-9

@@ -14,7 +14,7 @@ From Python::
     print(format_tables(result))
 
 ``result`` is the dict ``--json`` writes. Trial ``k`` uses seed ``seed + k``
-(OMPL gets ``seed + k + 1``; see :mod:`ptr_ompl.bench_trials` for why serial,
+(OMPL gets ``seed + k + 1``; see :mod:`ptr_ompl.benchmark.trials` for why serial,
 parallel and Dask runs give the same paths). Parameters of OMPL's methods:
 ``ropeShortcutPath`` gets ``delta`` = half the map's step (15 px on the
 bundled maps), ``simplify`` a budget of 1 ms; docs/results.md explains both.
@@ -32,9 +32,9 @@ import sys
 import time
 from pathlib import Path
 
-from .bench_report import format_tables, summarize_map, write_csv
-from .bench_trials import OMPL_METHODS, TrialTask, available_methods, check_methods, run_tasks
-from .errors import ParameterError
+from .report import format_tables, summarize_map, write_csv
+from .trials import OMPL_METHODS, TrialTask, available_methods, check_methods, run_tasks
+from ..errors import ParameterError
 
 __all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json"]
 
@@ -73,7 +73,7 @@ def _seconds(value, what, *, allow_zero=False):
 
 
 def _load_worlds(maps):
-    from .polygon_map import PolygonMap, bundled_map_names, load_map
+    from ..maps import PolygonMap, bundled_map_names, load_map
 
     if maps is None:
         maps = bundled_map_names()
@@ -124,8 +124,8 @@ def _make_executor(jobs, dask):
 
 def _optimal_length(world):
     """The exact shortest path length, NaN when start and goal are not connected."""
-    from .errors import PathError
-    from .shortest_path import shortest_path_length
+    from ..errors import PathError
+    from ..algorithms import shortest_path_length
 
     try:
         return float(shortest_path_length(world))
@@ -147,7 +147,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     seed : int, keyword-only
         First trial's seed (default 0).
     methods : sequence of str, optional, keyword-only
-        Post-processors to run (default: all of ``bench_trials.available_methods()``).
+        Post-processors to run (default: all of ``trials.available_methods()``).
     jobs : int, keyword-only
         Worker processes (default 1: inline). Ignored when ``executor`` is given.
         The workers are spawned, so a script calling this with ``jobs > 1``
@@ -175,7 +175,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         (``"RRT"``, ``"PTR"``, OMPL's names, ...: length, time, states, checks, validity
         statistics) and ``runs`` (every trial's raw records).
     """
-    from .ompl_adapters import MAX_SEED
+    from ..adapters import MAX_SEED
 
     trials = _count(trials, "trials", 1)
     seed = _count(seed, "seed", 0)
@@ -225,7 +225,7 @@ def _package_version(name):
 
 
 def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, rope_delta, simplify_time, wall):
-    from . import __version__
+    from ..version import __version__
 
     rule = (f"{DEFAULT_ROPE_DELTA_PER_STEP:g} x map step" if rope_delta is None else f"{rope_delta:g}")
     return {
@@ -326,15 +326,15 @@ def _write_outputs(result, args):
         write_csv(result, args.csv)
         written.append(args.csv)
     if args.ompl_log:
-        from .bench_ompl_log import write_ompl_logs
+        from .ompl_log import write_ompl_logs
 
         written += [str(p) for p in write_ompl_logs(result, args.ompl_log)]
     if args.figures:
-        from .bench_figures import write_figures
+        from .figures import write_figures
 
         written += [str(p) for p in write_figures(result, args.figures)]
     if args.markdown:
-        from .bench_markdown import write_markdown
+        from .markdown import write_markdown
 
         write_markdown(result, args.markdown, command=_command_line())
         written.append(args.markdown)

@@ -30,7 +30,7 @@ def save_paths_figure(world, run, filename, *, name):
     """Two panels like the paper's figures: (a) RRT's raw path, (b) PTR's path over it."""
     from matplotlib.figure import Figure
 
-    from .plotting import plot_map, plot_path
+    from ..plotting import plot_map, plot_path
 
     paths = run["paths"]
     figure = Figure(figsize=(2 * _PANEL_SIZE[0], _PANEL_SIZE[1]))
@@ -82,7 +82,7 @@ def save_scatter_figure(entry, filename, *, name):
 
 def write_figures(result, directory):
     """Per map: ``<map>_paths.png`` (needs the run's kept paths) and ``<map>_scatter.png``; the files written."""
-    from .polygon_map import PolygonMap
+    from ..maps import PolygonMap
 
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)

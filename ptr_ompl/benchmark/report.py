@@ -98,7 +98,7 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
 
 
 def summarize_map(runs, methods, optimal_length):
-    """The ``maps[name]`` entry of the result from one map's trial records (see :mod:`ptr_ompl.bench_trials`)."""
+    """The ``maps[name]`` entry of the result from one map's trial records (see :mod:`ptr_ompl.benchmark.trials`)."""
     solved = [r for r in runs if r["solved"]]
     rrt = [r["RRT"] for r in solved]
     raw_states = [r["RRT"]["states"] for r in solved]

@@ -12,15 +12,15 @@ from __future__ import annotations
 
 import numpy as np
 
-from .errors import PathError, StateSpaceError
 from ompl import base as ob
 from ompl import geometric as og
 
-from .ompl_adapters import check_path_states, path_from_array, polygon_validator_of, read_planar_path
-from .polygon_map import check_clearance
-from .rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
+from ..adapters import check_path_states, path_from_array, polygon_validator_of, read_planar_path
+from ..algorithms import RewireStats
+from ..errors import PathError, StateSpaceError
+from ..maps import check_clearance
 
-__all__ = ["PathPostProcessor", "PostTriangularRewiring", "POST_PROCESSORS", "register_post_processor"]
+__all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor"]
 
 
 class _PathContext:
@@ -64,7 +64,7 @@ def _check_input(ctx, path, xy, stats):
         world, eps = ctx.world, ctx.validator_clearance
         stats.input_checks += n - 1
         # Covered segments imply free end points, so one vectorized segment test validates the path.
-        segment_ok = world._finite_segments_free(np.stack([xy[:-1], xy[1:]], axis=1), eps)
+        segment_ok = world.finite_segments_free(np.stack([xy[:-1], xy[1:]], axis=1), eps)
         if not segment_ok.all():
             i = int(np.flatnonzero(~segment_ok)[0])
             for k in (i, i + 1):
@@ -166,7 +166,7 @@ class PathPostProcessor:
     def _polygon_connect_many(self, xy):
         """``connect_many(pairs)`` for the batched algorithms: exact tests between rows of ``xy``."""
         world, eps = self._ctx.world, self._ctx.segment_clearance
-        test = world._finite_segments_free      # xy was checked finite: skip the public checks per call
+        test = world.finite_segments_free      # xy was checked finite: skip the public checks per call
 
         def connect_many(pairs):
             return test(xy[np.array(pairs, dtype=np.intp)], eps).tolist()
@@ -174,52 +174,8 @@ class PathPostProcessor:
         return connect_many
 
 
-class PostTriangularRewiring(PathPostProcessor):
-    """Post Triangular Rewiring (Kang & Jung, IJFIS 21(3), 2021) as an OMPL path post-processor.
-
-    For each waypoint, while the segment to the waypoint two ahead is free,
-    the waypoint in between is deleted; whole passes repeat until one changes
-    nothing (the paper's Algorithms 1-2, :func:`ptr_ompl.post_triangular_rewiring`).
-    It only deletes states, so the result is a subsequence of the input.
-
-    Parameters
-    ----------
-    si : ompl.base.SpaceInformation
-        The space the paths live in. Segments are tested with
-        ``si.checkMotion``, so any state space with a motion validator works.
-        When ``si`` comes from :meth:`PolygonMap.simple_setup`, segments are
-        tested exactly and in vectorized batches with the same result.
-    clearance : float, keyword-only
-        The paper's minimum clearance epsilon (default 0): a new segment is
-        accepted only if every point of it is at least ``clearance`` from every
-        obstacle. Honoured exactly when ``si`` comes from a ``PolygonMap``; for
-        any other space a positive value raises
-        :class:`~ptr_ompl.errors.StateSpaceError` (put the clearance in that
-        space's validity checker instead).
-    check_input : bool, keyword-only
-        Validate the input path first (default True) and raise
-        :class:`~ptr_ompl.errors.PathError` if it collides, instead of
-        silently deleting colliding states.
-
-    Attributes
-    ----------
-    last_stats : RewireStats
-        After a call: passes, motion checks (``checks``, plus
-        ``input_checks`` for the validation), states removed.
-    """
-
-    name = "PTR"
-
-    def _process_points(self, xy, stats):
-        keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats)
-        return xy[keep]
-
-    def _process_states(self, states, stats):
-        si = self.si
-        return post_triangular_rewiring(states, si.checkMotion, stats=stats)
-
-
-POST_PROCESSORS = {"PTR": PostTriangularRewiring}
+POST_PROCESSORS = {}
+"""Every registered post-processor class by name (``"PTR"``, ``"VertexPulling"``, ...)."""
 
 
 def register_post_processor(name, cls):

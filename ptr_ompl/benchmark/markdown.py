@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .bench_report import PAPER_TABLES, map_targets, versus_ptr
+from .report import PAPER_TABLES, map_targets, versus_ptr
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 

@@ -1,10 +1,10 @@
-"""The taut string (:func:`ptr_ompl.homotopy.homotopic_shortest_path`) as an OMPL path post-processor."""
+"""The taut string (:func:`ptr_ompl.algorithms.taut_string.homotopic_shortest_path`) as an OMPL path post-processor."""
 
 from __future__ import annotations
 
-from .errors import StateSpaceError
-from .homotopy import homotopic_shortest_path
-from .postprocessors import PathPostProcessor, register_post_processor
+from ..algorithms import homotopic_shortest_path
+from ..errors import StateSpaceError
+from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["HomotopicShortestPath"]
 
@@ -15,7 +15,7 @@ class HomotopicShortestPath(PathPostProcessor):
     The result is what any post-processor that only shortcuts, deletes or
     moves states without crossing an obstacle converges to at best: the
     path pulled tight around the obstacles it winds past (Hershberger &
-    Snoeyink 1994; see :mod:`ptr_ompl.homotopy`). It keeps the first and last
+    Snoeyink 1994; see :mod:`ptr_ompl.algorithms.taut_string`). It keeps the first and last
     state and bends only at obstacle and map corners; it touches those
     corners, which the project's semantics allow.
 

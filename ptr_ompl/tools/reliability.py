@@ -1,7 +1,8 @@
 """Reliability measurements: the discrete-checker trap, long runs, and how PTR's cost grows.
 
-Three subcommands (``python -m ptr_ompl.reliability CMD``), written up in
-``docs/reliability.md``:
+Three subcommands (``python -m ptr_ompl.tools.reliability CMD``), written up in
+``docs/reliability.md``; the worlds they share are in :mod:`.worlds`, the scaling measurement in
+:mod:`.scaling`:
 
 ``trap [--trials N] [--seed S]``
     OMPL's default ``DiscreteMotionValidator`` tests a segment at sample
@@ -30,147 +31,47 @@ from __future__ import annotations
 
 import argparse
 import gc
-import math
 import subprocess
 import sys
 import time
 
 import numpy as np
 import shapely
-from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from .errors import ParameterError
-from .ompl_adapters import path_from_array, path_to_array, seed_ompl
-from .polygon_map import PolygonMap, bundled_map_names, load_map
-from .postprocessors import PostTriangularRewiring
-from .rewiring import RewireStats, post_triangular_rewiring
+from ..adapters import path_from_array, path_to_array, seed_ompl
+from ..errors import ParameterError
+from ..maps import bundled_map_names, load_map
+from ..postprocessors import PostTriangularRewiring
+from .scaling import JITTER, format_scaling, format_worst_case, scaling, worst_case
+from .worlds import DEFAULT_PLAN_TIME, discrete_space_information, plan_exact_path, thin_wall_world
 
 __all__ = [
-    "thin_wall_world",
-    "fan_world",
-    "plan_exact_path",
-    "discrete_space_information",
-    "dense_path",
     "trap",
     "longrun",
-    "scaling",
-    "worst_case",
     "format_trap",
     "format_inside",
     "format_lengths",
-    "format_scaling",
-    "format_worst_case",
     "build_parser",
     "main",
 ]
 
 DEFAULT_SEED = 0
 DEFAULT_TRIALS = 20
-DEFAULT_PLAN_TIME = 2.0
-DEFAULT_RESOLUTION = 0.01        # OMPL's default validity-checking resolution (share of the maximum extent)
 COARSE_RESOLUTION = 0.05
 ROPE_DELTA_SHARE = 0.015         # ropeShortcutPath's delta is absolute: ~9 px on a 600 x 600 map
 DEFAULT_CYCLES = 10_000
 DEFAULT_SAMPLES = 20
 LEAK_MARKER = "nanobind: leaked"
-SCALING_SIZES = (100, 1_000, 10_000, 100_000)
-WORST_CASE_SIZES = (100, 300, 1_000)
-MIN_FAN = 10
-JITTER = 2.0                     # px: how far the dense scaling paths wander off the RRT path
-JITTER_ROUNDS = 8
-THIN_WALL_GAP = 80.0
 
 VALIDATORS = ("discrete 0.01", "discrete 0.05", "exact")
 SIMPLIFIERS = ("reduceVertices", "partialShortcutPath", "ropeShortcutPath", "simplifyMax", "PTR")
 
 
-# -- worlds --------------------------------------------------------------------------------------------
-
-def thin_wall_world(thickness, *, size=600.0, walls=5, step=30.0):
-    """A ``size`` square crossed by ``walls`` vertical walls ``thickness`` thick, gaps alternating ends.
-
-    The path from the lower-left to the upper-right corner has to weave
-    through the gaps, and every shortcut across a wall is a collision that a
-    discrete checker misses when its samples straddle the wall.
-    """
-    obstacles = []
-    for k in range(walls):
-        x = size * (k + 1) / (walls + 1) - thickness / 2
-        y0, y1 = (0.0, size - THIN_WALL_GAP) if k % 2 == 0 else (THIN_WALL_GAP, size)
-        obstacles.append([(x, y0), (x + thickness, y0), (x + thickness, y1), (x, y1)])
-    return PolygonMap(size, size, obstacles, (size * 0.05, size * 0.05), (size * 0.95, size * 0.95), step=step,
-                      name=f"walls {thickness:g} px")
-
-
-def fan_world(n, *, size=600.0, span=1.5 * math.pi):
-    """A world and an ``n``-waypoint valid path on which Algorithm 1 needs ``n - 1`` passes.
-
-    The goal sits at the centre; waypoints ``p_0 .. p_{n-2}`` lie on a circle
-    around it, each seeing the goal and its neighbours, while a tiny square
-    on every chord ``p_i p_{i+2}`` blocks it. A pass can then only delete
-    the waypoint before the goal (the chord from its predecessor to the goal
-    is free), and that deletion only frees the next triangle back, which the
-    pass has already passed: one deletion per pass.
-
-    Returns ``(world, points)``; ``points`` ends at the goal.
-    """
-    if isinstance(n, bool) or not isinstance(n, int) or n < MIN_FAN:
-        raise ParameterError(f"fan size {n!r} must be an integer >= {MIN_FAN} (fewer leave chords too wide)")
-    m = n - 1                                        # waypoints on the circle
-    centre = np.array([size / 2, size / 2])
-    radius = 0.4 * size
-    dtheta = span / (m - 1)
-    theta = np.arange(m) * dtheta
-    circle = centre + radius * np.column_stack([np.cos(theta), np.sin(theta)])
-    # the chord p_i p_{i+2} is radius * sin^2(dtheta/2) / cos(dtheta/2) inside the segments p_{i+1} p_{i+2}
-    gap = radius * math.sin(dtheta / 2) ** 2 / math.cos(dtheta / 2)
-    half = gap / 4
-    obstacles = []
-    for i in range(m - 2):
-        a, b = circle[i], circle[i + 2]
-        direction = math.atan2(*(b - a)[::-1])
-        # the point of the chord at angle theta_{i+1} + dtheta/2: off every ray to the goal
-        angle = theta[i + 1] + dtheta / 2
-        r = radius * math.cos(dtheta) / math.cos(dtheta / 2)
-        cx, cy = centre + r * np.array([math.cos(angle), math.sin(angle)])
-        c, s = math.cos(direction), math.sin(direction)
-        square = [(cx + half * (c * u - s * v), cy + half * (s * u + c * v))
-                  for u, v in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
-        obstacles.append(square)
-    points = [tuple(p) for p in circle] + [tuple(centre)]
-    world = PolygonMap(size, size, obstacles, points[0], points[-1], name=f"fan {n}")
-    return world, points
-
-
 def _trap_worlds():
     worlds = [load_map(name) for name in bundled_map_names()]
     return worlds + [thin_wall_world(1.0), thin_wall_world(5.0)]
-
-
-# -- OMPL set-ups ----------------------------------------------------------------------------------------
-
-def plan_exact_path(world, *, time_limit=DEFAULT_PLAN_TIME):
-    """An RRT path (range ``world.step``) planned with the exact checkers, as an (n, 2) array; None if none."""
-    ss = world.simple_setup()
-    planner = og.RRT(ss.getSpaceInformation())
-    planner.setRange(world.step)
-    ss.setPlanner(planner)
-    ss.solve(time_limit)
-    if not ss.haveExactSolutionPath():
-        return None
-    return path_to_array(ss.getSolutionPath())
-
-
-def discrete_space_information(world, resolution):
-    """R^2 over ``world`` with a Python validity callback and OMPL's default discrete motion validator."""
-    # the exact set-up's space, in a SpaceInformation of its own: that one gets OMPL's default validator
-    si = ob.SpaceInformation(world.simple_setup().getStateSpace())
-    si.setStateValidityChecker(lambda state: world.is_free((state[0], state[1])))
-    si.setStateValidityCheckingResolution(resolution)
-    si.setup()
-    return si
 
 
 def _space_information(world, validator):
@@ -330,7 +231,7 @@ def _longrun_child(args):
 
 
 def _run_longrun(args):
-    command = [sys.executable, "-m", "ptr_ompl.reliability", "longrun", "--in-process", "--cycles", str(args.cycles),
+    command = [sys.executable, "-m", "ptr_ompl.tools.reliability", "longrun", "--in-process", "--cycles", str(args.cycles),
                "--seed", str(args.seed), "--time-limit", str(args.time_limit)]
     child = subprocess.run(command, capture_output=True, text=True)
     sys.stdout.write(child.stdout)
@@ -341,131 +242,6 @@ def _run_longrun(args):
         return 1
     return 0
 
-
-# -- scaling -----------------------------------------------------------------------------------------------
-
-def dense_path(world, xy, n, rng):
-    """``xy`` subdivided to ``n`` waypoints, each inner one jittered by up to JITTER px where that stays valid."""
-    si = world.simple_setup().getSpaceInformation()
-    path = path_from_array(si, xy)
-    path.interpolate(n)
-    dense = path_to_array(path)
-    for round_ in range(JITTER_ROUNDS):
-        moved = dense.copy()
-        moved[1:-1] += rng.uniform(-JITTER, JITTER, (len(dense) - 2, 2))
-        # keep a move only where both of its segments stay free with the neighbours' old positions
-        ok = np.zeros(len(dense), dtype=bool)
-        ok[1:-1] = (world.segments_free(dense[:-2], moved[1:-1]) & world.segments_free(moved[1:-1], dense[2:]))
-        # never move two neighbours in one round: each move was tested against unmoved neighbours
-        ok[1:-1] &= np.arange(1, len(dense) - 1) % 2 == round_ % 2
-        dense[ok] = moved[ok]
-    if not world.path_free(dense):
-        raise AssertionError("dense path construction produced a colliding path")
-    return dense
-
-
-class _ExactPythonValidator(ob.MotionValidator):
-    """An exact Python MotionValidator that is not a PolygonMotionValidator: PTR's generic route."""
-
-    def __init__(self, si, world):
-        super().__init__(si)
-        self.world = world
-
-    def checkMotion(self, s1, s2):
-        return self.world.segment_free((s1[0], s1[1]), (s2[0], s2[1]))
-
-
-def _generic_si(world):
-    si = discrete_space_information(world, DEFAULT_RESOLUTION)
-    si.setMotionValidator(_ExactPythonValidator(si, world))
-    si.setup()
-    return si
-
-
-def _time_rewire(si, xy):
-    path = path_from_array(si, xy)
-    ptr = PostTriangularRewiring(si)
-    start = time.perf_counter()
-    ptr.rewire(path)
-    seconds = time.perf_counter() - start
-    return ptr.last_stats, seconds, path.getStateCount()
-
-
-def scaling(*, sizes=SCALING_SIZES, seed=DEFAULT_SEED, map_name="map1", time_limit=DEFAULT_PLAN_TIME):
-    """PTR's motion checks and time on dense valid paths of each size, fast path and generic route."""
-    seed_ompl(seed)
-    rng = np.random.default_rng(seed)
-    world = load_map(map_name)
-    xy = None
-    while xy is None:
-        xy = plan_exact_path(world, time_limit=time_limit)
-    rows = []
-    for n in sizes:
-        dense = dense_path(world, xy, n, rng)
-        for route, si in (("polygon (batched)", world.simple_setup().getSpaceInformation()),
-                          ("si.checkMotion (serial)", _generic_si(world))):
-            stats, seconds, kept = _time_rewire(si, dense)
-            rows.append(dict(n=n, route=route, passes=stats.passes, checks=stats.checks, calls=stats.calls,
-                             input_checks=stats.input_checks, kept=kept, seconds=seconds))
-    return rows
-
-
-def worst_case(*, sizes=WORST_CASE_SIZES):
-    """PTR on :func:`fan_world` paths: passes and checks against the bound ``(n-1)(n-2)/2``."""
-    rows = []
-    for n in sizes:
-        world, points = fan_world(n)
-        xy = np.asarray(points)
-        _check_fan(world, xy)
-        serial = RewireStats()
-        start = time.perf_counter()
-        kept = post_triangular_rewiring(list(range(n)), lambda i, j: world.segment_free(xy[i], xy[j]), stats=serial)
-        serial_seconds = time.perf_counter() - start
-        stats, seconds, kept_states = _time_rewire(world.simple_setup().getSpaceInformation(), xy)
-        if kept != [0, n - 1] or kept_states != 2:
-            raise AssertionError(f"fan {n}: PTR kept {len(kept)} / {kept_states} waypoints, expected 2")
-        rows.append(dict(n=n, bound=(n - 1) * (n - 2) // 2, serial_passes=serial.passes, serial_checks=serial.checks,
-                         serial_seconds=serial_seconds, batched_passes=stats.passes, batched_checks=stats.checks,
-                         batched_calls=stats.calls, batched_seconds=seconds))
-    return rows
-
-
-def _check_fan(world, xy):
-    """The fan's design, tested exactly: neighbours see each other and the goal; chords (i, i+2) are blocked."""
-    n = len(xy)
-    if not world.segments_free(xy[:-1], xy[1:]).all():
-        raise AssertionError("fan: consecutive waypoints do not see each other")
-    if not world.segments_free(xy[:-1], np.repeat(xy[-1:], n - 1, axis=0)).all():
-        raise AssertionError("fan: a waypoint does not see the goal")
-    if world.segments_free(xy[:-3], xy[2:-1]).any():
-        raise AssertionError("fan: a chord (i, i+2) is free")
-
-
-def format_scaling(rows):
-    """The rows of :func:`scaling` as a Markdown table."""
-    lines = ["| waypoints | route | passes | motion checks | checks per waypoint | calls | input checks | kept "
-             "| time (s) | us per waypoint |",
-             "| ---: | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    for r in rows:
-        lines.append(f"| {r['n']:,} | {r['route']} | {r['passes']} | {r['checks']:,} | {r['checks'] / r['n']:.2f} "
-                     f"| {r['calls']:,} | {r['input_checks']:,} | {r['kept']} | {r['seconds']:.3f} "
-                     f"| {1e6 * r['seconds'] / r['n']:.1f} |")
-    return "\n".join(lines)
-
-
-def format_worst_case(rows):
-    """The rows of :func:`worst_case` as a Markdown table."""
-    lines = ["| waypoints n | bound (n-1)(n-2)/2 | serial passes | serial checks | serial time (s) "
-             "| batched passes | batched checks | batched calls | batched time (s) |",
-             "| ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |"]
-    for r in rows:
-        lines.append(f"| {r['n']:,} | {r['bound']:,} | {r['serial_passes']:,} | {r['serial_checks']:,} "
-                     f"| {r['serial_seconds']:.2f} | {r['batched_passes']:,} | {r['batched_checks']:,} "
-                     f"| {r['batched_calls']:,} | {r['batched_seconds']:.2f} |")
-    return "\n".join(lines)
-
-
-# -- command line ------------------------------------------------------------------------------------------
 
 def _positive_int(text):
     value = int(text)
@@ -496,8 +272,8 @@ def _run_scaling(args):
 
 
 def build_parser():
-    """The parser of ``python -m ptr_ompl.reliability``."""
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.reliability", description=__doc__.splitlines()[0])
+    """The parser of ``python -m ptr_ompl.tools.reliability``."""
+    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.reliability", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("trap", help="colliding segments from OMPL's discrete validator vs the exact one")
     p.add_argument("--trials", type=_positive_int, default=DEFAULT_TRIALS, help="RRT paths per world (default 20)")
@@ -516,7 +292,7 @@ def build_parser():
 
 
 def main(argv=None):
-    """Entry point of ``python -m ptr_ompl.reliability``."""
+    """Entry point of ``python -m ptr_ompl.tools.reliability``."""
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     args = build_parser().parse_args(argv)
     return args.func(args)

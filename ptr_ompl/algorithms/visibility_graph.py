@@ -17,7 +17,7 @@ found exactly on the visibility graph of those corners plus start and goal:
    calls (``world.pairs_free``, the index form of ``segments_free``) and run
    Dijkstra from start to goal.
 
-Semantics are the project's (see :mod:`ptr_ompl.polygon_map`): touching
+Semantics are the project's (see :mod:`ptr_ompl.maps.polygon_map`): touching
 obstacle corners and sliding along edges is free, leaving the map is not, and
 a zero-width gap (two obstacles sharing an edge, an obstacle edge on the map
 border) is closed, because the free region is the map minus the union of the
@@ -32,8 +32,7 @@ import math
 import numpy as np
 import shapely
 
-from .errors import PathError
-from .polygon_map import _point, load_map
+from ..errors import PathError
 
 __all__ = ["shortest_path", "shortest_path_length"]
 
@@ -52,9 +51,8 @@ def shortest_path(world, start=None, goal=None):
 
     Parameters
     ----------
-    world : PolygonMap or str or path-like
-        The map (a bundled map name or a map file is loaded with
-        :func:`ptr_ompl.load_map`).
+    world : PolygonMap
+        The map (load a bundled map or a map file with :func:`ptr_ompl.load_map`).
     start, goal : (float, float), optional
         The query; default to the map's own start and goal. Both must be free
         (on an obstacle's boundary is fine).
@@ -85,7 +83,6 @@ def shortest_path(world, start=None, goal=None):
     >>> shortest_path(world, (40, 60), (60, 60)).tolist()       # sliding along an edge
     [[40.0, 60.0], [60.0, 60.0]]
     """
-    world = load_map(world)
     source = _query_point(world, start, "start", world.start)
     target = _query_point(world, goal, "goal", world.goal)
     if source == target or world.segment_free(source, target):
@@ -130,10 +127,7 @@ def _query_point(world, value, label, default):
     """``value`` (or ``default`` when None) as an (x, y) tuple, or a MapError saying why it is not free."""
     if value is None:
         return default
-    where = world.name or "map"
-    point = _point(value, label, where)
-    world._check_query_point(label, point, where)  # the map's own rule and message for start and goal
-    return point
+    return world.check_query_point(value, label)  # the map's own rule and message for start and goal
 
 
 def _cross(u, v):

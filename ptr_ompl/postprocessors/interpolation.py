@@ -1,4 +1,4 @@
-"""The interpolating post-processors of :mod:`ptr_ompl.interpolation` for ``og.PathGeometric``.
+"""The interpolating post-processors of :mod:`ptr_ompl.algorithms` for ``og.PathGeometric``.
 
 * :class:`MidpointInterpolation`: post triangular processing of midpoint
   interpolation (Kang, Lim & Jung 2021).
@@ -6,7 +6,7 @@
   et al. 2021).
 * :class:`VertexPulling`: optimal shortcuts, then vertices pulled toward the
   corners they bend around; the strongest of them (see
-  ``python -m ptr_ompl.interpolation_study``).
+  ``python -m ptr_ompl.tools.interpolation_study``).
 
 They work through ``si`` alone: segments are tested with ``si.checkMotion``,
 new states are made by the state space's own ``interpolate`` into
@@ -23,28 +23,25 @@ import math
 
 import numpy as np
 
-from .interpolation import (
-    DEFAULT_DENSE_PAIRS,
-    DEFAULT_DENSE_POINTS,
-    DEFAULT_MAX_PAIRS,
+from ..algorithms.midpoint import (
     DEFAULT_MAX_PASSES,
-    DEFAULT_MAX_SWEEPS,
     DEFAULT_MIDPOINT_FRACTION,
     DEFAULT_MIDPOINT_TOLERANCE,
+    bidirectional_interpolation,
+    midpoint_interpolation,
+)
+from ..algorithms.options import check_fraction, check_int, check_positive, check_tolerance
+from ..algorithms.primitives import euclidean_distance_many, linear_interpolate_many
+from ..algorithms.subsequence import DEFAULT_MAX_PAIRS, DEFAULT_WINDOW
+from ..algorithms.vertex_pulling import (
+    DEFAULT_DENSE_PAIRS,
+    DEFAULT_DENSE_POINTS,
+    DEFAULT_MAX_SWEEPS,
     DEFAULT_PULL_FRACTION,
     DEFAULT_TOLERANCE,
-    DEFAULT_WINDOW,
-    _check_fraction,
-    _check_int,
-    _check_positive,
-    _check_tolerance,
-    bidirectional_interpolation,
-    euclidean_distance_many,
-    linear_interpolate_many,
-    midpoint_interpolation,
     pull_vertices,
 )
-from .postprocessors import PathPostProcessor, register_post_processor
+from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling"]
 
@@ -66,7 +63,7 @@ def _planar_callables(world, clearance):
     motion_free = world.motion_free
     # The path was validated finite and interpolation keeps it so: the map's unchecked batch
     # test (one GEOS call per batch) is safe, as in PathPostProcessor._polygon_connect_many.
-    batch_free = world._finite_segments_free
+    batch_free = world.finite_segments_free
 
     def can_connect(a, b):
         return motion_free(a[0], a[1], b[0], b[1], clearance)
@@ -98,10 +95,10 @@ class _MidpointFamily(PathPostProcessor):
                  fraction=DEFAULT_MIDPOINT_FRACTION, tolerance=DEFAULT_MIDPOINT_TOLERANCE,
                  max_passes=DEFAULT_MAX_PASSES):
         super().__init__(si, clearance=clearance, check_input=check_input)
-        self.resolution = _check_positive(resolution, "resolution", allow_none=True)
-        self.fraction = _check_fraction(fraction, "fraction")
-        self.tolerance = _check_tolerance(tolerance)
-        self.max_passes = _check_int(max_passes, "max_passes", 1)
+        self.resolution = check_positive(resolution, "resolution", allow_none=True)
+        self.fraction = check_fraction(fraction, "fraction")
+        self.tolerance = check_tolerance(tolerance)
+        self.max_passes = check_int(max_passes, "max_passes", 1)
 
     def _options(self):
         return {"resolution": self.resolution, "fraction": self.fraction, "tolerance": self.tolerance,
@@ -126,7 +123,7 @@ class MidpointInterpolation(_MidpointFamily):
     ahead is blocked, the parent in between is replaced by two points on its
     legs: the legs' midpoints if the segment between them is free, else the
     points 1/4, 1/8, ... of the legs away from the parent. Passes repeat until
-    one changes nothing. See :func:`ptr_ompl.interpolation.midpoint_interpolation`.
+    one changes nothing. See :func:`ptr_ompl.algorithms.midpoint.midpoint_interpolation`.
 
     Parameters
     ----------
@@ -166,7 +163,7 @@ class BidirectionalInterpolation(_MidpointFamily):
 
     Alternates :class:`MidpointInterpolation`'s pass from start to goal with
     the same pass from goal to start until neither changes the path (see
-    :func:`ptr_ompl.interpolation.bidirectional_interpolation`). Parameters
+    :func:`ptr_ompl.algorithms.midpoint.bidirectional_interpolation`). Parameters
     as for :class:`MidpointInterpolation`; ``max_passes`` counts each
     direction as one pass.
     """
@@ -179,7 +176,7 @@ class VertexPulling(PathPostProcessor):
     """Optimal shortcuts, then every vertex pulled onto the corner it bends around, in place.
 
     The strongest of ptr_ompl's general post-processors (measured by
-    ``python -m ptr_ompl.interpolation_study``). It shortcuts over the
+    ``python -m ptr_ompl.tools.interpolation_study``). It shortcuts over the
     input's waypoints optimally (dynamic programming over the free jumps of
     up to ``window`` waypoints, which PTR takes greedily), replaces every
     vertex by its widest free chord and shortcuts again over all pairs (which
@@ -191,7 +188,7 @@ class VertexPulling(PathPostProcessor):
     or splitting it where it bends around two corners. Every new segment is
     tested and no step lengthens the path; the result converges toward the
     shortest path of its homotopy class. See
-    :func:`ptr_ompl.interpolation.pull_vertices`.
+    :func:`ptr_ompl.algorithms.vertex_pulling.pull_vertices`.
 
     Parameters
     ----------
@@ -239,14 +236,14 @@ class VertexPulling(PathPostProcessor):
                  tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
                  dense_pairs=DEFAULT_DENSE_PAIRS):
         super().__init__(si, clearance=clearance, check_input=check_input)
-        self.window = _check_int(window, "window", 2, allow_none=True)
-        self.max_pairs = _check_int(max_pairs, "max_pairs", 1, allow_none=True)
-        self.resolution = _check_positive(resolution, "resolution", allow_none=True)
-        self.fraction = _check_fraction(fraction, "fraction")
-        self.tolerance = _check_tolerance(tolerance)
-        self.max_sweeps = _check_int(max_sweeps, "max_sweeps", 1)
-        self.dense_points = _check_int(dense_points, "dense_points", 2, allow_none=True)
-        self.dense_pairs = _check_int(dense_pairs, "dense_pairs", 1)
+        self.window = check_int(window, "window", 2, allow_none=True)
+        self.max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)
+        self.resolution = check_positive(resolution, "resolution", allow_none=True)
+        self.fraction = check_fraction(fraction, "fraction")
+        self.tolerance = check_tolerance(tolerance)
+        self.max_sweeps = check_int(max_sweeps, "max_sweeps", 1)
+        self.dense_points = check_int(dense_points, "dense_points", 2, allow_none=True)
+        self.dense_pairs = check_int(dense_pairs, "dense_pairs", 1)
 
     def _options(self):
         return {"window": self.window, "max_pairs": self.max_pairs, "resolution": self.resolution,

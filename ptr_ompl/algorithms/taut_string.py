@@ -7,12 +7,12 @@ homotopy class can do better, so its length is a per-path bound for them.
 Shortcutting methods (PTR, OMPL's ``PathSimplifier``) do not always keep it:
 a free shortcut may pass on the other side of a small obstacle, so they can
 end below this bound (the benchmark counts how often); the global optimum
-(:mod:`ptr_ompl.shortest_path`) may lie in another class and be shorter.
+(:mod:`ptr_ompl.algorithms.visibility_graph`) may lie in another class and be shorter.
 
 Method (Hershberger & Snoeyink 1994, with Lee & Preparata's funnel):
 
 1. The closed free space ``world.free_region`` is cut into triangles by a
-   constrained Delaunay triangulation (``shapely.constrained_delaunay_triangles``:
+   constrained Delaunay triangulation (:mod:`ptr_ompl.algorithms.triangulation` (``shapely.constrained_delaunay_triangles``:
    no Steiner points, holes and touching obstacles handled). It is cached per
    world.
 2. The input polyline is walked through the triangles with exact orientation
@@ -56,23 +56,13 @@ geometric predicates", Discrete & Computational Geometry 18:305-363, 1997.
 from __future__ import annotations
 
 import math
-import weakref
-from fractions import Fraction
 
 import numpy as np
-import shapely
 
-from .errors import PathError
+from ..errors import PathError
+from .triangulation import orient, triangulation_of
 
 __all__ = ["homotopic_shortest_path", "homotopic_shortest_path_length"]
-
-# Shewchuk's bound on the rounding error of the floating-point 2-D orientation
-# determinant, (3 + 16 eps) eps with eps = 2**-53: a result larger than this
-# times |detleft| + |detright| has the right sign.
-_ORIENT_ERRBOUND = (3.0 + 16.0 * 2.0 ** -53) * 2.0 ** -53
-# Below this magnitude the products may be subnormal and the bound no longer
-# holds; such determinants go to exact arithmetic.
-_TINY = 1e-290
 
 # How far (relative to the coordinates' magnitude) a segment accepted by world.segments_free
 # may graze into an obstacle in exact arithmetic before it is called invalid: GEOS, which decides
@@ -80,147 +70,6 @@ _TINY = 1e-290
 _SNAP_TOLERANCE = 1e-9
 
 _EDGE, _PINCH = 0, 1
-
-
-def _orient_exact(ax, ay, bx, by, cx, cy):
-    det = ((Fraction(ax) - Fraction(cx)) * (Fraction(by) - Fraction(cy))
-           - (Fraction(ay) - Fraction(cy)) * (Fraction(bx) - Fraction(cx)))
-    return (det > 0) - (det < 0)
-
-
-def _orient(a, b, c):
-    """Sign of the turn a -> b -> c: +1 left (counter-clockwise), -1 right, 0 collinear. Exact."""
-    ax, ay = a
-    bx, by = b
-    cx, cy = c
-    left = (ax - cx) * (by - cy)
-    right = (ay - cy) * (bx - cx)
-    det = left - right
-    bound = _ORIENT_ERRBOUND * (abs(left) + abs(right))
-    if det > bound and bound > _TINY:
-        return 1
-    if det < -bound and bound > _TINY:
-        return -1
-    return _orient_exact(ax, ay, bx, by, cx, cy)
-
-
-class _Triangulation:
-    """A constrained Delaunay triangulation of a world's free region, with adjacency and vertex fans.
-
-    Triangles are counter-clockwise vertex-id triples; edge ``k`` of a
-    triangle joins its vertices ``k`` and ``k + 1``, and ``nbr[t][k]`` is the
-    triangle across it (-1 on the free region's boundary). Around each
-    vertex the incident triangles form *sectors*: chains of triangles joined
-    by edges through the vertex, separated by obstacle (or map-outside)
-    wedges. A vertex with two or more sectors is a pinch.
-    """
-
-    def __init__(self, free_region):
-        parts = shapely.get_parts(shapely.constrained_delaunay_triangles(free_region))
-        corners = shapely.get_coordinates(shapely.get_exterior_ring(parts)).reshape(-1, 4, 2)[:, :3]
-        index = {}
-        self.xy = []
-        self.tris = []
-        for triangle in corners:
-            ids = []
-            for x, y in triangle:
-                key = (float(x), float(y))
-                if key not in index:
-                    index[key] = len(self.xy)
-                    self.xy.append(key)
-                ids.append(index[key])
-            turn = _orient(self.xy[ids[0]], self.xy[ids[1]], self.xy[ids[2]])
-            if turn == 0:
-                raise RuntimeError(f"the triangulation of the free region has a flat triangle "
-                                   f"{[self.xy[i] for i in ids]}")
-            self.tris.append(tuple(ids) if turn > 0 else (ids[0], ids[2], ids[1]))
-        self._build_adjacency()
-        self._build_fans()
-        coords = np.array(self.xy, dtype=float)
-        self._corners = coords[np.array(self.tris, dtype=np.intp).reshape(-1, 3)]
-
-    def _build_adjacency(self):
-        edges = {}
-        for t, tri in enumerate(self.tris):
-            for k in range(3):
-                u, w = tri[k], tri[(k + 1) % 3]
-                edges.setdefault((min(u, w), max(u, w)), []).append((t, k))
-        self.nbr = [[-1, -1, -1] for _ in self.tris]
-        for sides in edges.values():
-            if len(sides) > 2:
-                raise RuntimeError("the triangulation of the free region has an edge shared by "
-                                   f"{len(sides)} triangles")
-            if len(sides) == 2:
-                (t1, k1), (t2, k2) = sides
-                self.nbr[t1][k1] = t2
-                self.nbr[t2][k2] = t1
-
-    def _build_fans(self):
-        """Group the triangles around each vertex into sectors, ordered counter-clockwise."""
-        incident = [[] for _ in self.xy]
-        for t, tri in enumerate(self.tris):
-            for c, v in enumerate(tri):
-                incident[v].append((t, c))
-        # fan[v][t] = (sector, position); sectors[v][s] = (chain, cyclic)
-        self.fan = []
-        self.sectors = []
-        for v, around in enumerate(incident):
-            # Rotating counter-clockwise about v leaves triangle t across its edge (c + 2) % 3,
-            # the edge from its previous vertex to v; clockwise across edge c.
-            ccw = {t: self.nbr[t][(c + 2) % 3] for t, c in around}
-            cw = {t: self.nbr[t][c] for t, c in around}
-            position, chains = {}, []
-            starts = [t for t, _ in around if cw[t] == -1] + [t for t, _ in around]
-            for first in starts:
-                if first in position:
-                    continue
-                chain, t = [], first
-                while t != -1 and t not in position:
-                    position[t] = (len(chains), len(chain))
-                    chain.append(t)
-                    t = ccw[t]
-                chains.append((chain, t != -1))
-            self.fan.append(position)
-            self.sectors.append(chains)
-
-    def contains(self, t, p):
-        """True when point ``p`` lies in the closed triangle ``t`` (exact)."""
-        a, b, c = (self.xy[v] for v in self.tris[t])
-        return _orient(a, b, p) >= 0 and _orient(b, c, p) >= 0 and _orient(c, a, p) >= 0
-
-    def locate(self, p):
-        """A triangle whose closure contains ``p``, or -1 when ``p`` is outside the free region."""
-        a, b, c = self._corners[:, 0], self._corners[:, 1], self._corners[:, 2]
-        px, py = p
-
-        def side(u, w):
-            return (w[:, 0] - u[:, 0]) * (py - u[:, 1]) - (w[:, 1] - u[:, 1]) * (px - u[:, 0])
-
-        # A loose floating-point filter; the exact test decides.
-        scale = 1e-9 * (1.0 + abs(px) + abs(py)) ** 2
-        near = (side(a, b) >= -scale) & (side(b, c) >= -scale) & (side(c, a) >= -scale)
-        for t in np.flatnonzero(near):
-            if self.contains(int(t), p):
-                return int(t)
-        return -1
-
-    def portal(self, t1, t2):
-        """The edge shared by ``t1`` and ``t2`` as (left, right) points seen crossing from t1 to t2."""
-        k = self.nbr[t1].index(t2)
-        tri = self.tris[t1]
-        return self.xy[tri[(k + 1) % 3]], self.xy[tri[k]]
-
-
-_CACHE = weakref.WeakKeyDictionary()
-
-
-def _triangulation_of(world):
-    """The (cached) triangulation of ``world``'s free region."""
-    tri = _CACHE.get(world)
-    if tri is None:
-        tri = _Triangulation(world.free_region)
-        _CACHE[world] = tri
-    return tri
 
 
 # -- the walk: the input path as a reduced word of edge crossings and pinch passages -----------------
@@ -307,7 +156,7 @@ def _turn(tri, t, v, q, word):
         c = tri.tris[cand].index(v)
         a = tri.xy[tri.tris[cand][(c + 1) % 3]]
         b = tri.xy[tri.tris[cand][(c + 2) % 3]]
-        if _orient(xv, a, q) >= 0 and _orient(xv, b, q) <= 0:
+        if orient(xv, a, q) >= 0 and orient(xv, b, q) <= 0:
             cost = (0, abs(pos - fan[t][1])) if sector == home else (1, 0)
             if best_cost is None or cost < best_cost:
                 best, best_cost = cand, cost
@@ -349,7 +198,7 @@ def _walk_segment(tri, t, p, q, word):
         for v in ids:
             o = side.get(v)
             if o is None:
-                o = side[v] = _orient(p, q, xy[v])
+                o = side[v] = orient(p, q, xy[v])
             s.append(o)
         # Exit through the interior of an edge: its start is right of the line, its end left.
         for k in range(3):
@@ -405,7 +254,7 @@ def _beyond(apex, boundary, point, sign):
     A point on that side's ray counts as beyond (the funnel closes there); a
     point on the opposite ray does not (the funnel is a half-plane then).
     """
-    o = _orient(apex, boundary, point)
+    o = orient(apex, boundary, point)
     if o == sign:
         return True
     return o == 0 and _dot(apex, boundary, point) > 0
@@ -421,12 +270,12 @@ def _funnel(start, end, portals):
     while i < n:
         new_left, new_right = gates[i]
         # Right side: tighten unless the new right point passes the left side.
-        if new_right != right and _orient(apex, right, new_right) >= 0:
+        if new_right != right and orient(apex, right, new_right) >= 0:
             if apex == left or apex == right or not _beyond(apex, left, new_right, 1):
                 right, right_i = new_right, i
             else:
                 corner, k = left, left_i
-                if (_orient(apex, left, new_right) == 0
+                if (orient(apex, left, new_right) == 0
                         and _dot(apex, new_right, new_right) < _dot(apex, left, left)):
                     corner, k = new_right, i          # collinear: bend at the nearer point
                 path.append(corner)
@@ -434,12 +283,12 @@ def _funnel(start, end, portals):
                 left_i = right_i = k
                 i = k + 1
                 continue
-        if new_left != left and _orient(apex, left, new_left) <= 0:
+        if new_left != left and orient(apex, left, new_left) <= 0:
             if apex == right or apex == left or not _beyond(apex, right, new_left, -1):
                 left, left_i = new_left, i
             else:
                 corner, k = right, right_i
-                if (_orient(apex, right, new_left) == 0
+                if (orient(apex, right, new_left) == 0
                         and _dot(apex, new_left, new_left) < _dot(apex, right, right)):
                     corner, k = new_left, i
                 path.append(corner)
@@ -458,7 +307,7 @@ def _tidy(points):
     for p in points:
         if out and p == out[-1]:
             continue
-        while (len(out) >= 2 and _orient(out[-2], out[-1], p) == 0
+        while (len(out) >= 2 and orient(out[-2], out[-1], p) == 0
                and _dot(out[-1], out[-2], p) < 0):
             out.pop()
         out.append(p)
@@ -540,7 +389,7 @@ def homotopic_shortest_path(world, points):
     [[10.0, 50.0], [40.0, 40.0], [60.0, 40.0], [90.0, 50.0]]
     """
     xy = _checked_points(world, points)
-    tri = _triangulation_of(world)
+    tri = triangulation_of(world)
     pts = [(float(x), float(y)) for x, y in xy]
     word = _reduced_word(tri, pts)
     return np.array(_string(tri, pts[0], pts[-1], word), dtype=float)

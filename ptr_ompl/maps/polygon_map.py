@@ -23,34 +23,25 @@ one exact GEOS predicate with no sampling resolution.
 
 from __future__ import annotations
 
-import json
 import math
-import numbers
-from collections.abc import Mapping
-from importlib import resources
 from pathlib import Path
 
 import numpy as np
 import shapely
 from shapely import lib
-from shapely.geometry import Polygon
 
-from .errors import MapError, ParameterError
+from ..errors import MapError, ParameterError
+from .map_file import FORMAT_NAME, FORMAT_VERSION, check_map_fields, format_map_json, read_map_json
+from .validation import check_clearance, is_unicode_text, number, obstacle
+from .validation import point as as_point
 
 __all__ = [
-    "FORMAT_NAME",
-    "FORMAT_VERSION",
     "DEFAULT_STEP",
     "MIN_MAP_SIZE",
     "MAX_MAP_SIZE",
     "PolygonMap",
-    "load_map",
-    "bundled_map_names",
-    "check_clearance",
 ]
 
-FORMAT_NAME = "ptr-ompl-map"
-FORMAT_VERSION = 1
 DEFAULT_STEP = 30.0
 # Measured limits: GEOS predicates overflow on maps near 1e150 wide and OMPL's
 # SpaceInformation.setup() refuses spaces below ~1e-13; these leave wide margins.
@@ -58,83 +49,6 @@ MIN_MAP_SIZE = 1e-6
 MAX_MAP_SIZE = 1e9
 
 _NAN_ALLOW = np.intc(0)  # shapely.lib's code for HandleNaN.allow
-_REQUIRED_FIELDS = ("version", "width", "height", "start", "goal", "obstacles")
-_OPTIONAL_FIELDS = ("format", "name", "description", "step")
-_BUNDLED_DIR = "bundled_maps"
-
-
-def check_clearance(clearance):
-    """Return ``clearance`` as a float, or raise if it is not a finite number >= 0."""
-    if isinstance(clearance, bool) or not isinstance(clearance, numbers.Real):
-        raise ParameterError(f"clearance {clearance!r} must be a real number >= 0")
-    value = float(clearance)
-    if not math.isfinite(value) or value < 0.0:
-        raise ParameterError(f"clearance {clearance!r} must be a finite number >= 0")
-    return value
-
-
-def _number(value, what, where):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise MapError(f"{where}: {what} {value!r} must be a number")
-    try:
-        value = float(value)
-    except OverflowError:  # an integer beyond the float range (JSON allows 1 followed by 400 zeros)
-        raise MapError(f"{where}: {what} is too large for a float; it must be finite") from None
-    if not math.isfinite(value):
-        raise MapError(f"{where}: {what} {value!r} must be finite")
-    return value
-
-
-def _is_unicode_text(text):
-    try:
-        text.encode("utf-8")
-    except UnicodeEncodeError:
-        return False
-    return True
-
-
-def _point(value, what, where):
-    if isinstance(value, (str, bytes, Mapping)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise MapError(f"{where}: {what} {value!r} must be a pair of numbers [x, y]")
-    return (_number(value[0], f"{what} x", where), _number(value[1], f"{what} y", where))
-
-
-def _obstacle(value, index, where, width, height):
-    """Turn one obstacle (a shapely Polygon or a vertex list) into a valid Polygon inside the map."""
-    what = f"obstacle {index}"
-    if isinstance(value, Polygon):
-        if len(value.interiors):
-            raise MapError(
-                f"{where}: {what} has {len(value.interiors)} hole(s); obstacles must be "
-                "simple polygons without holes (split it into several obstacles)"
-            )
-        coords = list(value.exterior.coords)[:-1]
-    elif isinstance(value, shapely.Geometry):
-        raise MapError(f"{where}: {what} is a {value.geom_type}; obstacles must be Polygons")
-    else:
-        if isinstance(value, (str, bytes)) or not hasattr(value, "__len__"):
-            raise MapError(f"{where}: {what} {value!r} must be a list of [x, y] vertices")
-        coords = [_point(v, f"{what} vertex {k}", where) for k, v in enumerate(value)]
-        if len(coords) > 1 and coords[0] == coords[-1]:
-            coords = coords[:-1]
-    coords = [_point(v, f"{what} vertex {k}", where) for k, v in enumerate(coords)]
-    if len(set(coords)) < 3:
-        raise MapError(f"{where}: {what} has {len(set(coords))} distinct vertices; a polygon needs at least 3")
-    # The map is convex, so vertices inside it put the polygon inside it; testing them before
-    # GEOS sees the polygon keeps vertices like 1e308 from overflowing its validity test.
-    if not all(0.0 <= x <= width and 0.0 <= y <= height for x, y in coords):
-        raise MapError(f"{where}: {what} extends outside the map [0, {width:g}] x [0, {height:g}]; "
-                       "obstacles must lie inside it")
-    polygon = Polygon(coords)
-    if polygon.convex_hull.area <= 0.0:
-        raise MapError(f"{where}: {what} has zero area (its vertices are collinear); an obstacle must "
-                       "enclose a region")
-    if not polygon.is_valid:
-        raise MapError(
-            f"{where}: {what} is not a simple polygon ({shapely.is_valid_reason(polygon)}); "
-            "its edges must not cross or touch each other"
-        )
-    return polygon, coords
 
 
 class PolygonMap:
@@ -177,14 +91,14 @@ class PolygonMap:
     def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
                  description="", source=None):
         where = str(source) if source is not None else (name or "map")
-        self.width = _number(width, "width", where)
-        self.height = _number(height, "height", where)
+        self.width = number(width, "width", where)
+        self.height = number(height, "height", where)
         if self.width <= 0 or self.height <= 0:
             raise MapError(f"{where}: size {self.width} x {self.height} must be positive")
         if not all(MIN_MAP_SIZE <= v <= MAX_MAP_SIZE for v in (self.width, self.height)):
             raise MapError(f"{where}: size {self.width:g} x {self.height:g} must lie in [{MIN_MAP_SIZE:g}, "
                            f"{MAX_MAP_SIZE:g}]; outside it GEOS overflows or OMPL refuses the space (rescale the map)")
-        self.step = _number(step, "step", where)
+        self.step = number(step, "step", where)
         if self.step <= 0:
             raise MapError(f"{where}: step {self.step} must be positive")
         if name is not None and not isinstance(name, str):
@@ -193,7 +107,7 @@ class PolygonMap:
             raise MapError(f"{where}: description {description!r} must be a string")
         for label, text in (("name", name), ("description", description)):
             # JSON's \ud800 escapes give str values that cannot be printed or written back as UTF-8
-            if text is not None and not _is_unicode_text(text):
+            if text is not None and not is_unicode_text(text):
                 raise MapError(f"{where}: {label} {text!r} holds a lone surrogate; it must be valid Unicode text")
         self.name = name
         self.description = description
@@ -204,7 +118,7 @@ class PolygonMap:
         box = shapely.box(0.0, 0.0, self.width, self.height)
         polygons, vertex_lists = [], []
         for index, value in enumerate(obstacles):
-            polygon, coords = _obstacle(value, index, where, self.width, self.height)
+            polygon, coords = obstacle(value, index, where, self.width, self.height)
             polygons.append(polygon)
             vertex_lists.append(coords)
         self.obstacles = tuple(polygons)
@@ -216,23 +130,40 @@ class PolygonMap:
         for geometry in (self._union, self._free, self._boundary):
             shapely.prepare(geometry)
 
-        self.start = _point(start, "start", where)
-        self.goal = _point(goal, "goal", where)
-        for label, point in (("start", self.start), ("goal", self.goal)):
-            self._check_query_point(label, point, where)
+        self.start = as_point(start, "start", where)
+        self.goal = as_point(goal, "goal", where)
+        for label, xy in (("start", self.start), ("goal", self.goal)):
+            self.check_query_point(xy, label, where)
         if self.start == self.goal:
             raise MapError(f"{where}: start and goal are both {self.start}; they must differ")
 
-    def _check_query_point(self, label, point, where):
-        x, y = point
+    def check_query_point(self, value, label="point", where=None):
+        """``value`` as an ``(x, y)`` tuple of floats if it is a free point of the map, else a MapError.
+
+        The rule for a start, a goal or any query point: a finite pair inside
+        the map and in the free space (on an obstacle's boundary is fine).
+        ``label`` and ``where`` (default: the map's name) name it in the message.
+
+        >>> world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)]], (10, 10), (90, 10), name="wall")
+        >>> world.check_query_point([40, 50], "goal")
+        (40.0, 50.0)
+        >>> world.check_query_point((50, 50), "goal")
+        Traceback (most recent call last):
+        ...
+        ptr_ompl.errors.MapError: wall: goal (50.0, 50.0) lies inside obstacle 0; start and goal must be free
+        """
+        where = where if where is not None else (self.name or "map")
+        xy = as_point(value, label, where)
+        x, y = xy
         if not (0.0 <= x <= self.width and 0.0 <= y <= self.height):
             raise MapError(
-                f"{where}: {label} {point} lies outside the map [0, {self.width:g}] x [0, {self.height:g}]"
+                f"{where}: {label} {xy} lies outside the map [0, {self.width:g}] x [0, {self.height:g}]"
             )
-        if not self.is_free(point):
-            inside = [i for i, p in enumerate(self.obstacles) if p.contains(shapely.Point(point))]
+        if not self.is_free(xy):
+            inside = [i for i, p in enumerate(self.obstacles) if p.contains(shapely.Point(xy))]
             place = f"inside obstacle {inside[0]}" if inside else "in the obstacle region (no free space around it)"
-            raise MapError(f"{where}: {label} {point} lies {place}; start and goal must be free")
+            raise MapError(f"{where}: {label} {xy} lies {place}; start and goal must be free")
+        return xy
 
     def __repr__(self):
         label = f"{self.name!r}, " if self.name else ""
@@ -292,10 +223,10 @@ class PolygonMap:
             raise ParameterError(f"starts ({len(a)} rows) and ends ({len(b)} rows) must have the same length")
         ok = np.isfinite(a).all(axis=1) & np.isfinite(b).all(axis=1)
         if ok.all():
-            return self._finite_segments_free(np.stack([a, b], axis=1), eps)
+            return self.finite_segments_free(np.stack([a, b], axis=1), eps)
         idx = np.flatnonzero(ok)
         if idx.size:
-            ok[idx] = self._finite_segments_free(np.stack([a[idx], b[idx]], axis=1), eps)
+            ok[idx] = self.finite_segments_free(np.stack([a[idx], b[idx]], axis=1), eps)
         return ok
 
     def motion_free(self, x1, y1, x2, y2, clearance=0.0):
@@ -311,12 +242,25 @@ class PolygonMap:
         finite (they are a validated path's coordinates).
         """
         eps = check_clearance(clearance)
-        return self._finite_segments_free(np.asarray(points, dtype=float)[np.asarray(pairs, dtype=np.intp)], eps)
+        return self.finite_segments_free(np.asarray(points, dtype=float)[np.asarray(pairs, dtype=np.intp)], eps)
 
-    def _finite_segments_free(self, coords, eps):
-        # coords: (k, 2, 2) finite segment end points. The closed free region
-        # already excludes everything outside the map, and GEOS treats a
+    def finite_segments_free(self, coords, clearance=0.0):
+        """The unchecked batch test: one boolean per segment of ``coords``, a ``(k, 2, 2)`` float array.
+
+        The fast form for callers that already hold validated, finite
+        coordinates (a post-processor's path, a visibility graph's corners):
+        no conversion, no finiteness test, and ``clearance`` must already be
+        a float >= 0 (see :func:`~ptr_ompl.maps.validation.check_clearance`). A
+        non-finite coordinate here gives an unspecified answer; use
+        :meth:`segments_free` for anything a user handed in.
+
+        >>> world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)]], (10, 10), (90, 10))
+        >>> world.finite_segments_free(np.array([[[10, 10], [90, 10]], [[10, 90], [90, 90]]], dtype=float)).tolist()
+        [False, True]
+        """
+        # The closed free region already excludes everything outside the map, and GEOS treats a
         # zero-length segment as its point, so one `covers` is the whole test.
+        eps = clearance
         if len(coords) == 0:
             return np.zeros(0, dtype=bool)
         if eps == 0.0:
@@ -365,9 +309,10 @@ class PolygonMap:
     def simple_setup(self, clearance=0.0):
         """An ``og.SimpleSetup`` over this map: R^2 bounds, exact checkers, start and goal set.
 
-        See :func:`ptr_ompl.ompl_adapters.make_simple_setup`.
+        See :func:`ptr_ompl.adapters.make_simple_setup`. The one place the maps call up into the OMPL
+        glue, imported here so that the maps never need OMPL for pure geometry use.
         """
-        from .ompl_adapters import make_simple_setup  # OMPL stays optional for pure geometry use
+        from ..adapters.setup import make_simple_setup
 
         return make_simple_setup(self, clearance=clearance)
 
@@ -389,106 +334,17 @@ class PolygonMap:
 
     def to_file(self, path):
         """Write the map as JSON (format version 1, one obstacle per line)."""
-        data = self.to_dict()
-        obstacles = data.pop("obstacles")
-        head = json.dumps(data, indent=2)[:-2]
-        rows = ",\n".join("    " + json.dumps(o) for o in obstacles)
-        text = head + ',\n  "obstacles": [\n' + rows + ("\n" if rows else "") + "  ]\n}\n"
-        Path(path).write_text(text, encoding="utf-8")
+        Path(path).write_text(format_map_json(self.to_dict()), encoding="utf-8")
 
     @classmethod
     def from_dict(cls, data, *, source=None):
         """Build a map from a dict in the file format; ``source`` names it in error messages."""
-        where = str(source) if source is not None else "map"
-        if not isinstance(data, dict):
-            raise MapError(f"{where}: the top level must be a JSON object, not {type(data).__name__}")
-        missing = [f for f in _REQUIRED_FIELDS if f not in data]
-        if missing:
-            raise MapError(f"{where}: missing field(s) {', '.join(map(repr, missing))}; "
-                           f"required: {', '.join(_REQUIRED_FIELDS)}")
-        extra = sorted(set(data) - set(_REQUIRED_FIELDS) - set(_OPTIONAL_FIELDS))
-        if extra:
-            raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))}; "
-                           f"allowed: {', '.join(_REQUIRED_FIELDS + _OPTIONAL_FIELDS)}")
-        if "format" in data and data["format"] != FORMAT_NAME:
-            raise MapError(f"{where}: format {data['format']!r} is not {FORMAT_NAME!r}")
-        version = data["version"]
-        if isinstance(version, bool) or version != FORMAT_VERSION:
-            raise MapError(f"{where}: version {version!r} is not supported; this ptr_ompl reads version "
-                           f"{FORMAT_VERSION}")
-        obstacles = data["obstacles"]
-        if not isinstance(obstacles, list):
-            raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
-        return cls(data["width"], data["height"], obstacles, data["start"], data["goal"],
+        check_map_fields(data, str(source) if source is not None else "map")
+        return cls(data["width"], data["height"], data["obstacles"], data["start"], data["goal"],
                    step=data.get("step", DEFAULT_STEP), name=data.get("name"),
                    description=data.get("description", ""), source=source)
 
     @classmethod
     def from_file(cls, path):
         """Read a map file (JSON, see ``docs/maps.md``); errors name the file."""
-        path = Path(path)
-        try:
-            text = path.read_text(encoding="utf-8")
-        except FileNotFoundError:
-            raise MapError(f"{path}: no such map file") from None
-        except (OSError, UnicodeDecodeError) as exc:
-            raise MapError(f"{path}: cannot be read as UTF-8 text ({exc})") from None
-
-        def reject_constant(token):
-            raise MapError(f"{path}: {token} is not allowed; map numbers must be finite")
-
-        def reject_duplicates(pairs):
-            # json keeps the last of two equal keys: a second "obstacles" would silently drop the first
-            seen = set()
-            for key, _ in pairs:
-                if key in seen:
-                    raise MapError(f"{path}: field {key!r} appears twice; each field may appear only once")
-                seen.add(key)
-            return dict(pairs)
-
-        try:
-            data = json.loads(text, parse_constant=reject_constant, object_pairs_hook=reject_duplicates)
-        except json.JSONDecodeError as exc:
-            raise MapError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno} column {exc.colno})") from None
-        except MapError:
-            raise
-        except ValueError as exc:  # e.g. an integer literal beyond Python's 4300-digit conversion limit
-            raise MapError(f"{path}: not a valid map file ({exc})") from None
-        except RecursionError:
-            raise MapError(f"{path}: nested too deeply to be a map file") from None
-        if isinstance(data, dict) and "name" not in data:
-            data = dict(data, name=path.stem)
-        return cls.from_dict(data, source=path.name)
-
-
-def _bundled_dir():
-    installed = resources.files("ptr_ompl") / _BUNDLED_DIR
-    if installed.is_dir():
-        return Path(str(installed))
-    return Path(__file__).resolve().parent.parent / "maps"  # a source checkout
-
-
-def bundled_map_names():
-    """Names of the maps shipped with ptr_ompl, sorted (``["map1", ..., "map4"]``)."""
-    directory = _bundled_dir()
-    return sorted(p.stem for p in directory.glob("*.json")) if directory.is_dir() else []
-
-
-def load_map(name_or_path):
-    """Load a bundled map by name (``"map1"`` .. ``"map4"``) or a map file by path.
-
-    >>> load_map("map3").name
-    'map3'
-    """
-    if isinstance(name_or_path, PolygonMap):
-        return name_or_path
-    if not isinstance(name_or_path, (str, Path)):
-        raise MapError(f"map {name_or_path!r} must be a bundled map name or a file path")
-    text = str(name_or_path)
-    if text in bundled_map_names():
-        return PolygonMap.from_file(_bundled_dir() / f"{text}.json")
-    path = Path(name_or_path)
-    if path.is_file():
-        return PolygonMap.from_file(path)
-    raise MapError(f"map {text!r} is neither a bundled map ({', '.join(bundled_map_names()) or 'none'}) "
-                   "nor an existing file")
+        return cls.from_dict(read_map_json(path), source=Path(path).name)

@@ -7,10 +7,10 @@ its first exact solution, gives a mean first-path length close to the paper's
 RRT column. Only that column is a calibration target; the post-processed
 column is what the benchmark measures and must not be tuned toward.
 
-Run ``python -m ptr_ompl.calibration [--maps ...] [--trials N] [--seed S]``.
+Run ``python -m ptr_ompl.tools.calibration [--maps ...] [--trials N] [--seed S]``.
 
 Seeding: trial ``k`` of a run with seed ``S`` uses seed ``S + k``, set with
-:func:`~ptr_ompl.ompl_adapters.seed_ompl` (OMPL seed ``S + k + 1``, since
+:func:`~ptr_ompl.adapters.seed_ompl` (OMPL seed ``S + k + 1``, since
 OMPL refuses 0) right before the trial's SimpleSetup and planner are
 created. All trials run in one process; each is still reproducible on its
 own, whatever ran before it.
@@ -25,9 +25,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import ParameterError, PtrOmplError
-from .ompl_adapters import seed_ompl
-from .polygon_map import bundled_map_names, load_map
+from ..errors import ParameterError, PtrOmplError
+from ..adapters import seed_ompl
+from ..maps import bundled_map_names, load_map
 
 __all__ = [
     "PAPER_RRT_LENGTH",
@@ -86,7 +86,7 @@ def rrt_first_path(world, seed, *, time_limit=DEFAULT_TIME_LIMIT):
     world : PolygonMap
         The map; RRT's range is ``world.step``, the goal bias OMPL's default.
     seed : int
-        Trial seed (>= 0), see :func:`~ptr_ompl.ompl_adapters.seed_ompl`.
+        Trial seed (>= 0), see :func:`~ptr_ompl.adapters.seed_ompl`.
     time_limit : float, keyword-only
         Seconds RRT may run; an approximate solution counts as a failure.
 
@@ -146,7 +146,7 @@ def main(argv=None):
     trial found no exact path; 2 on bad input.
     """
     names = bundled_map_names()
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.calibration",
+    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.calibration",
                                      description="RRT first-path lengths on the bundled maps vs the paper.")
     parser.add_argument("--maps", nargs="+", choices=names, default=names)
     parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS)

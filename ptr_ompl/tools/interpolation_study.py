@@ -1,16 +1,16 @@
 """Measure the interpolating post-processors against PTR and OMPL's simplifiers on RRT paths.
 
-Run ``python -m ptr_ompl.interpolation_study [--trials N] [--seed S] [--maps ...] [--methods ...]``.
+Run ``python -m ptr_ompl.tools.interpolation_study [--trials N] [--seed S] [--maps ...] [--methods ...]``.
 
 For every map and trial ``k`` OMPL is seeded with ``seed + k``
-(:func:`~ptr_ompl.ompl_adapters.seed_ompl`), stock ``og.RRT`` (range = the
+(:func:`~ptr_ompl.adapters.seed_ompl`), stock ``og.RRT`` (range = the
 map's step) plans on :meth:`PolygonMap.simple_setup` until its first exact
 solution, and every method then post-processes its own copy of that path, one
 after the other in the same process, so a noisy machine slows them alike. Per
 method the table gives:
 
 * ``len/taut``: mean length over the taut string of the RRT path (the
-  shortest path homotopic to it, :func:`ptr_ompl.homotopy.homotopic_shortest_path_length`);
+  shortest path homotopic to it, :func:`ptr_ompl.algorithms.taut_string.homotopic_shortest_path_length`);
   below 1 means the method found a shorter homotopy class;
 * ``len/opt``: mean length over the map's exact optimum;
 * ``worst``: the largest ``len/taut`` of all trials;
@@ -36,7 +36,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from .errors import ParameterError, PtrOmplError
+from ..errors import ParameterError, PtrOmplError
 
 __all__ = ["DEFAULT_METHODS", "DEFAULT_MAPS", "MethodResult", "run_study", "format_study", "main"]
 
@@ -68,8 +68,8 @@ class MethodResult(NamedTuple):
 
 
 def _post_processor(name):
-    from .interpolation_ompl import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
-    from .postprocessors import PostTriangularRewiring
+    from ..postprocessors import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
+    from ..postprocessors import PostTriangularRewiring
 
     return {"PTR": PostTriangularRewiring, "MidpointInterpolation": MidpointInterpolation,
             "BidirectionalInterpolation": BidirectionalInterpolation, "VertexPulling": VertexPulling}[name]
@@ -141,10 +141,10 @@ def run_study(maps=DEFAULT_MAPS, *, methods=DEFAULT_METHODS, trials=DEFAULT_TRIA
     from ompl import geometric as og
     from ompl import util as ou
 
-    from .homotopy import homotopic_shortest_path_length
-    from .ompl_adapters import path_to_array, seed_ompl
-    from .polygon_map import load_map
-    from .shortest_path import shortest_path_length
+    from ..algorithms import homotopic_shortest_path_length
+    from ..adapters import path_to_array, seed_ompl
+    from ..maps import load_map
+    from ..algorithms import shortest_path_length
 
     trials = _check_count(trials, "trials", 1)
     seed = _check_count(seed, "seed", 0)
@@ -217,7 +217,7 @@ def format_study(results):
 
 def _parse(argv):
     parser = argparse.ArgumentParser(
-        prog="python -m ptr_ompl.interpolation_study",
+        prog="python -m ptr_ompl.tools.interpolation_study",
         description="Interpolating post-processors vs PTR and OMPL's simplifiers on RRT paths.",
     )
     parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help=f"trials per map (default {DEFAULT_TRIALS})")
@@ -239,7 +239,7 @@ def main(argv=None):
     except PtrOmplError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    print(f"python -m ptr_ompl.interpolation_study --trials {args.trials} --seed {args.seed}"
+    print(f"python -m ptr_ompl.tools.interpolation_study --trials {args.trials} --seed {args.seed}"
           + ("" if list(args.maps) == list(DEFAULT_MAPS) else " --maps " + " ".join(args.maps)))
     print()
     print(format_study(results))

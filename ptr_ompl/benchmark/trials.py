@@ -1,14 +1,14 @@
 """One benchmark trial, and running many of them on any ``concurrent.futures.Executor``.
 
 A trial plans once with stock OMPL ``og.RRT`` on a map's
-:meth:`~ptr_ompl.polygon_map.PolygonMap.simple_setup` (range = the map's step,
+:meth:`~ptr_ompl.maps.polygon_map.PolygonMap.simple_setup` (range = the map's step,
 OMPL's default goal bias) until its first exact solution, then hands every
 post-processor its own copy of that raw path and records, for each, the
 length, its own time, the state count, the motion checks it spent and whether
 the result is valid under the exact checker (``world.path_free``).
 
 Reproducibility: OMPL draws every object's seed from one process-wide
-sequence, and :func:`~ptr_ompl.ompl_adapters.seed_ompl` restarts that
+sequence, and :func:`~ptr_ompl.adapters.seed_ompl` restarts that
 sequence. A trial reseeds it with its own seed right before it creates its
 SimpleSetup and planner, and again (with a seed derived from the trial seed
 and the method name) right before each post-processor, so a trial's raw path
@@ -29,7 +29,7 @@ import zlib
 from concurrent.futures import as_completed
 from dataclasses import dataclass
 
-from .errors import ParameterError
+from ..errors import ParameterError
 
 __all__ = [
     "OMPL_METHODS",
@@ -57,16 +57,9 @@ _WORLD_CACHE_SIZE = 8
 
 
 def _ptr_ompl_post_processors():
-    """``POST_PROCESSORS`` once every ``ptr_ompl.*_ompl`` module (the OMPL faces of the algorithms) has registered."""
-    import importlib
-    import pkgutil
+    """``POST_PROCESSORS``: importing :mod:`ptr_ompl.postprocessors` has registered every one of ptr_ompl's."""
+    from ..postprocessors import POST_PROCESSORS
 
-    import ptr_ompl
-    from .postprocessors import POST_PROCESSORS
-
-    for info in pkgutil.iter_modules(ptr_ompl.__path__):
-        if info.name.endswith("_ompl"):
-            importlib.import_module(f"ptr_ompl.{info.name}")
     return POST_PROCESSORS
 
 
@@ -82,7 +75,7 @@ def method_seed(trial_seed, name):
 
     Derived with CRC-32, so it does not depend on which other methods run.
     """
-    from .ompl_adapters import MAX_SEED
+    from ..adapters import MAX_SEED
 
     return zlib.crc32(f"{trial_seed}/{name}".encode()) % (MAX_SEED + 1)
 
@@ -111,7 +104,7 @@ class TrialTask:
 def _world(task):
     world = _WORLD_CACHE.get(task.map_key)
     if world is None:
-        from .polygon_map import PolygonMap
+        from ..maps import PolygonMap
 
         if len(_WORLD_CACHE) >= _WORLD_CACHE_SIZE:
             _WORLD_CACHE.clear()
@@ -132,7 +125,7 @@ def _measure(world, si, validator, raw, name, task, registry, trial_seed):
     """Run post-processor ``name`` on a copy of ``raw``; its record (and its waypoints)."""
     from ompl import geometric as og
 
-    from .ompl_adapters import path_to_array, seed_ompl
+    from ..adapters import path_to_array, seed_ompl
 
     seed_ompl(method_seed(trial_seed, name))
     path = og.PathGeometric(raw)            # the copy constructor clones every state
@@ -185,8 +178,8 @@ def _run_trial(task):
     from ompl import geometric as og
     from ompl import util as ou
 
-    from .homotopy import homotopic_shortest_path_length
-    from .ompl_adapters import path_to_array, seed_ompl
+    from ..algorithms import homotopic_shortest_path_length
+    from ..adapters import path_to_array, seed_ompl
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     registry = _ptr_ompl_post_processors()

@@ -1,0 +1,17 @@
+"""The OMPL glue: polygon maps behind OMPL's checkers, safe path conversion, seeding.
+
+* :mod:`.validators`: :class:`PolygonValidityChecker` and the exact
+  :class:`PolygonMotionValidator`, and how to find the map behind an ``si``.
+* :mod:`.paths`: checks of a path's states and numpy conversion.
+* :mod:`.setup`: :func:`seed_ompl` and :func:`make_simple_setup`.
+"""
+
+from .paths import check_path_states, path_from_array, path_to_array, read_planar_path
+from .setup import MAX_SEED, make_simple_setup, seed_ompl
+from .validators import PolygonMotionValidator, PolygonValidityChecker, polygon_map_of, polygon_validator_of
+
+__all__ = [
+    "PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of",
+    "check_path_states", "read_planar_path", "path_to_array", "path_from_array",
+    "MAX_SEED", "seed_ompl", "make_simple_setup",
+]

@@ -1,0 +1,66 @@
+"""Setting OMPL up: seeding its global generator, and a ready ``og.SimpleSetup`` over a polygon map."""
+
+from __future__ import annotations
+
+from ompl import base as ob
+from ompl import geometric as og
+
+from ..errors import ParameterError, StateSpaceError
+from ..maps import PolygonMap, check_clearance
+from .validators import PolygonMotionValidator, PolygonValidityChecker
+
+__all__ = ["MAX_SEED", "seed_ompl", "make_simple_setup"]
+
+MAX_SEED = 2**32 - 2
+
+
+def seed_ompl(seed):
+    """Seed OMPL's global random generator from a ptr_ompl ``seed`` (an int >= 0).
+
+    OMPL refuses the seed 0 (it warns and uses 1), so ptr_ompl's seed ``s``
+    sets OMPL's seed ``s + 1``: seeds 0 and 1 stay distinct. The seed reaches
+    every planner, sampler and simplifier created afterwards (OMPL-NOTES), so
+    reseeding before each trial makes a trial's path independent of what ran
+    before it in the process; OMPL's error message about a late reseed is
+    hidden, and the caller's log level restored.
+    """
+    from ompl import util as ou
+
+    if isinstance(seed, bool) or not isinstance(seed, int) or not 0 <= seed <= MAX_SEED:
+        raise ParameterError(f"seed {seed!r} must be an integer in [0, {MAX_SEED}]")
+    level = ou.getLogLevel()
+    ou.setLogLevel(ou.LogLevel.LOG_NONE)
+    try:
+        ou.RNG.setSeed(seed + 1)
+    finally:
+        ou.setLogLevel(level)
+
+
+
+def make_simple_setup(world, clearance=0.0):
+    """An ``og.SimpleSetup`` for ``world``: R^2 over its bounds, exact checkers, its start and goal.
+
+    The planner is left unset (SimpleSetup picks a default); set one with
+    ``ss.setPlanner(...)``. The goal threshold is OMPL's default (machine
+    epsilon), so an exact solution ends exactly at the goal.
+    """
+    if not isinstance(world, PolygonMap):
+        raise StateSpaceError(f"make_simple_setup needs a PolygonMap, not {type(world).__name__}")
+    eps = check_clearance(clearance)
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, 0.0)
+    bounds.setHigh(0, world.width)
+    bounds.setLow(1, 0.0)
+    bounds.setHigh(1, world.height)
+    space.setBounds(bounds)
+    ss = og.SimpleSetup(space)
+    si = ss.getSpaceInformation()
+    ss.setStateValidityChecker(PolygonValidityChecker(si, world, eps))
+    si.setMotionValidator(PolygonMotionValidator(si, world, eps))
+    start, goal = si.allocState(), si.allocState()
+    start[0], start[1] = world.start
+    goal[0], goal[1] = world.goal
+    ss.setStartAndGoalStates(start, goal)
+    return ss
+

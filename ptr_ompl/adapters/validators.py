@@ -1,0 +1,71 @@
+"""OMPL checkers backed by a :class:`~ptr_ompl.maps.PolygonMap`: an exact state test and an exact motion test.
+
+Validators do not store ``si`` (that makes a reference cycle nanobind reports
+as a leak; see ``OMPL-NOTES.md``).
+"""
+
+from __future__ import annotations
+
+from ompl import base as ob
+
+from ..maps import check_clearance
+
+__all__ = ["PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of"]
+
+
+class PolygonValidityChecker(ob.StateValidityChecker):
+    """OMPL ``StateValidityChecker`` backed by a :class:`PolygonMap` (exact point test).
+
+    ``clearance()`` is the distance to the nearest obstacle, negative inside one.
+    """
+
+    def __init__(self, si, world, clearance=0.0):
+        super().__init__(si)
+        self.world = world
+        self.min_clearance = check_clearance(clearance)
+
+    def isValid(self, state):
+        return self.world.is_free((state[0], state[1]), self.min_clearance)
+
+    def clearance(self, state):
+        return self.world.signed_distance((state[0], state[1]))
+
+
+class PolygonMotionValidator(ob.MotionValidator):
+    """OMPL ``MotionValidator`` that tests a whole segment exactly against a :class:`PolygonMap`.
+
+    One GEOS predicate per motion, no sampling resolution: a motion that clips
+    a corner or crosses a thin wall is always rejected. ``checks`` counts the
+    calls (OMPL's own counters stay at zero for Python validators).
+    """
+
+    def __init__(self, si, world, clearance=0.0):
+        super().__init__(si)
+        self.world = world
+        self.min_clearance = check_clearance(clearance)
+        self.checks = 0
+
+    def checkMotion(self, s1, s2):
+        self.checks += 1
+        return self.world.motion_free(s1[0], s1[1], s2[0], s2[1], self.min_clearance)
+
+
+
+
+def polygon_validator_of(si):
+    """``si``'s :class:`PolygonMotionValidator` when ``si`` is a 2-D RealVector space behind one, else None.
+
+    Only then are a path's first two coordinates its whole state, so the
+    post-processors may work on the map's coordinates directly.
+    """
+    validator = si.getMotionValidator()
+    if (isinstance(validator, PolygonMotionValidator) and si.getStateDimension() == 2
+            and isinstance(si.getStateSpace(), ob.RealVectorStateSpace)):
+        return validator
+    return None
+
+
+def polygon_map_of(si):
+    """The :class:`PolygonMap` behind ``si`` (see :func:`polygon_validator_of`), or None."""
+    validator = polygon_validator_of(si)
+    return validator.world if validator is not None else None

@@ -1,0 +1,27 @@
+"""The pure algorithms: no OMPL, no map classes, no plotting.
+
+Points are opaque objects and the geometry comes from callables, or, for the
+two exact geometric algorithms, from a *world* object with the interface of
+:class:`ptr_ompl.maps.PolygonMap` (``free_region``, ``segments_free``, ...).
+
+* :mod:`.rewiring`: Post Triangular Rewiring (Kang & Jung 2021), Algorithms 1-2.
+* :mod:`.midpoint`: midpoint and bidirectional interpolation.
+* :mod:`.subsequence`: the shortest subsequence (optimal PTR-style shortcuts).
+* :mod:`.vertex_pulling` (with its :mod:`.dense_jumps` step): vertex pulling.
+* :mod:`.primitives` and :mod:`.options`: the callables and option checks those share.
+* :mod:`.visibility_graph`: the exact shortest path (visibility graph + Dijkstra).
+* :mod:`.taut_string` (over :mod:`.triangulation`): the shortest homotopic path.
+"""
+
+from .midpoint import bidirectional_interpolation, midpoint_interpolation
+from .rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
+from .visibility_graph import shortest_path, shortest_path_length
+from .subsequence import shortest_subsequence
+from .taut_string import homotopic_shortest_path, homotopic_shortest_path_length
+from .vertex_pulling import pull_vertices
+
+__all__ = [
+    "RewireStats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
+    "midpoint_interpolation", "bidirectional_interpolation", "shortest_subsequence", "pull_vertices",
+    "shortest_path", "shortest_path_length", "homotopic_shortest_path", "homotopic_shortest_path_length",
+]

@@ -1,0 +1,19 @@
+"""The post-processors: classes that change an ``og.PathGeometric`` in place, in the style of ``og.PathSimplifier``.
+
+* :mod:`.base`: :class:`PathPostProcessor` (input checks, the polygon fast path,
+  the in-place update) and the :data:`POST_PROCESSORS` registry.
+* :mod:`.ptr`: :class:`PostTriangularRewiring`, the paper's method.
+* :mod:`.interpolation`: :class:`MidpointInterpolation`,
+  :class:`BidirectionalInterpolation` and :class:`VertexPulling`.
+* :mod:`.taut_string`: :class:`HomotopicShortestPath`, the exact taut string.
+
+Importing this package registers every one of them.
+"""
+
+from .base import POST_PROCESSORS, PathPostProcessor, register_post_processor
+from .ptr import PostTriangularRewiring
+from .interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
+from .taut_string import HomotopicShortestPath
+
+__all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor", "PostTriangularRewiring",
+           "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "HomotopicShortestPath"]

@@ -1,0 +1,56 @@
+"""Post Triangular Rewiring as an OMPL post-processor: the paper's Algorithms 1-2 on an ``og.PathGeometric``."""
+
+from __future__ import annotations
+
+from ..algorithms import post_triangular_rewiring, post_triangular_rewiring_batched
+from .base import PathPostProcessor, register_post_processor
+
+__all__ = ["PostTriangularRewiring"]
+
+
+class PostTriangularRewiring(PathPostProcessor):
+    """Post Triangular Rewiring (Kang & Jung, IJFIS 21(3), 2021) as an OMPL path post-processor.
+
+    For each waypoint, while the segment to the waypoint two ahead is free,
+    the waypoint in between is deleted; whole passes repeat until one changes
+    nothing (the paper's Algorithms 1-2, :func:`ptr_ompl.post_triangular_rewiring`).
+    It only deletes states, so the result is a subsequence of the input.
+
+    Parameters
+    ----------
+    si : ompl.base.SpaceInformation
+        The space the paths live in. Segments are tested with
+        ``si.checkMotion``, so any state space with a motion validator works.
+        When ``si`` comes from :meth:`PolygonMap.simple_setup`, segments are
+        tested exactly and in vectorized batches with the same result.
+    clearance : float, keyword-only
+        The paper's minimum clearance epsilon (default 0): a new segment is
+        accepted only if every point of it is at least ``clearance`` from every
+        obstacle. Honoured exactly when ``si`` comes from a ``PolygonMap``; for
+        any other space a positive value raises
+        :class:`~ptr_ompl.errors.StateSpaceError` (put the clearance in that
+        space's validity checker instead).
+    check_input : bool, keyword-only
+        Validate the input path first (default True) and raise
+        :class:`~ptr_ompl.errors.PathError` if it collides, instead of
+        silently deleting colliding states.
+
+    Attributes
+    ----------
+    last_stats : RewireStats
+        After a call: passes, motion checks (``checks``, plus
+        ``input_checks`` for the validation), states removed.
+    """
+
+    name = "PTR"
+
+    def _process_points(self, xy, stats):
+        keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats)
+        return xy[keep]
+
+    def _process_states(self, states, stats):
+        si = self.si
+        return post_triangular_rewiring(states, si.checkMotion, stats=stats)
+
+
+register_post_processor("PTR", PostTriangularRewiring)

@@ -1,0 +1,6 @@
+"""Tools that measure the library, each a ``python -m ptr_ompl.tools.<name>`` command.
+
+* :mod:`.calibration`: how close the rebuilt maps' RRT path lengths are to the paper's.
+* :mod:`.interpolation_study`: the interpolating post-processors against PTR, the taut string and the optimum.
+* :mod:`.reliability`: the discrete-checker trap, long runs, PTR's scaling and worst case.
+"""
