@@ -91,7 +91,8 @@ def plot_map(world, ax=None):
     from matplotlib.patches import Circle, Polygon, Rectangle
 
     ax = _axes(ax)
-    free = ax.add_patch(Rectangle((0.0, 0.0), world.width, world.height, facecolor=FREE_COLOR,
+    xmin, ymin, xmax, ymax = world.bounds
+    free = ax.add_patch(Rectangle((xmin, ymin), world.width, world.height, facecolor=FREE_COLOR,
                                   edgecolor="black", linewidth=1.0, zorder=0))
     obstacles = [
         ax.add_patch(Polygon(np.asarray(polygon.exterior.coords), closed=True, facecolor=OBSTACLE_FACE,
@@ -105,8 +106,8 @@ def plot_map(world, ax=None):
                                            linewidth=0.8, zorder=4)))
         labels.append(ax.text(point[0], point[1], letter, color="white", fontsize=8, fontweight="bold",
                               ha="center", va="center", zorder=5))
-    ax.set_xlim(0.0, world.width)
-    ax.set_ylim(0.0, world.height)
+    ax.set_xlim(xmin, xmax)
+    ax.set_ylim(ymin, ymax)
     ax.set_aspect("equal")
     return MapArtists(free, obstacles, circles[0], circles[1], labels)
 

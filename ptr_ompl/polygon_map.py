@@ -99,7 +99,7 @@ def _point(value, what, where):
     return (_number(value[0], f"{what} x", where), _number(value[1], f"{what} y", where))
 
 
-def _obstacle(value, index, where, width, height):
+def _obstacle(value, index, where, width, height, origin=(0.0, 0.0)):
     """Turn one obstacle (a shapely Polygon or a vertex list) into a valid Polygon inside the map."""
     what = f"obstacle {index}"
     if isinstance(value, Polygon):
@@ -122,8 +122,9 @@ def _obstacle(value, index, where, width, height):
         raise MapError(f"{where}: {what} has {len(set(coords))} distinct vertices; a polygon needs at least 3")
     # The map is convex, so vertices inside it put the polygon inside it; testing them before
     # GEOS sees the polygon keeps vertices like 1e308 from overflowing its validity test.
-    if not all(0.0 <= x <= width and 0.0 <= y <= height for x, y in coords):
-        raise MapError(f"{where}: {what} extends outside the map [0, {width:g}] x [0, {height:g}]; "
+    x0, y0 = origin
+    if not all(x0 <= x <= x0 + width and y0 <= y <= y0 + height for x, y in coords):
+        raise MapError(f"{where}: {what} extends outside the map {_extent_text(origin, width, height)}; "
                        "obstacles must lie inside it")
     polygon = Polygon(coords)
     if polygon.convex_hull.area <= 0.0:
@@ -135,6 +136,11 @@ def _obstacle(value, index, where, width, height):
             "its edges must not cross or touch each other"
         )
     return polygon, coords
+
+
+def _extent_text(origin, width, height):
+    x0, y0 = origin
+    return f"[{x0:g}, {x0 + width:g}] x [{y0:g}, {y0 + height:g}]"
 
 
 class PolygonMap:
@@ -156,6 +162,13 @@ class PolygonMap:
         A short name used in messages and tables.
     description : str, keyword-only
         Free text kept with the map.
+    origin : (float, float), keyword-only
+        The map's lower-left corner (default ``(0, 0)``): it spans
+        ``[x0, x0 + width] x [y0, y0 + height]`` (ROS maps have a non-zero one).
+    pinches : sequence of (x, y), keyword-only
+        Blocked points: a point or segment touching one is never free (with
+        any clearance). Raster maps put one where two occupied pixels touch
+        only at a corner (see :mod:`ptr_ompl.raster`); empty by default.
 
     Examples
     --------
@@ -175,7 +188,47 @@ class PolygonMap:
     """
 
     def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
-                 description="", source=None):
+                 description="", source=None, origin=(0.0, 0.0), pinches=()):
+        where = self._init_header(width, height, step, name, description, source, origin)
+        if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
+            raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
+        polygons, vertex_lists = [], []
+        for index, value in enumerate(obstacles):
+            polygon, coords = _obstacle(value, index, where, self.width, self.height, self.origin)
+            polygons.append(polygon)
+            vertex_lists.append(coords)
+        union = shapely.union_all(polygons) if polygons else shapely.Polygon()
+        self._init_geometry(polygons, vertex_lists, union, pinches, where)
+        self._init_query(start, goal, where)
+
+    @classmethod
+    def from_obstacle_region(cls, width, height, region, start, goal, *, step=DEFAULT_STEP, name=None,
+                             description="", source=None, origin=(0.0, 0.0), pinches=()):
+        """A map whose obstacle region is one valid shapely (Multi)Polygon, holes allowed.
+
+        The fast path for raster maps (:mod:`ptr_ompl.image_maps`): the
+        region is used as the union of the obstacles without splitting or
+        re-unioning it; its polygons (with their holes) are :attr:`obstacles`.
+        """
+        self = cls.__new__(cls)
+        where = self._init_header(width, height, step, name, description, source, origin)
+        if not isinstance(region, (shapely.Polygon, shapely.MultiPolygon)):
+            raise MapError(f"{where}: the obstacle region must be a Polygon or MultiPolygon")
+        if not region.is_empty:
+            x0, y0 = self.origin
+            xmin, ymin, xmax, ymax = region.bounds
+            if not (x0 <= xmin and y0 <= ymin and xmax <= x0 + self.width and ymax <= y0 + self.height):
+                raise MapError(f"{where}: the obstacle region extends outside the map "
+                               f"{_extent_text(self.origin, self.width, self.height)}")
+            if not region.is_valid:
+                raise MapError(f"{where}: the obstacle region is not valid ({shapely.is_valid_reason(region)})")
+        polygons = list(shapely.get_parts(region)) if not region.is_empty else []
+        vertex_lists = [[tuple(v) for v in shapely.get_coordinates(p.exterior)[:-1].tolist()] for p in polygons]
+        self._init_geometry(polygons, vertex_lists, region, pinches, where)
+        self._init_query(start, goal, where)
+        return self
+
+    def _init_header(self, width, height, step, name, description, source, origin):
         where = str(source) if source is not None else (name or "map")
         self.width = _number(width, "width", where)
         self.height = _number(height, "height", where)
@@ -198,24 +251,29 @@ class PolygonMap:
         self.name = name
         self.description = description
         self.source = source
-        if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
-            raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
+        self.origin = _point(origin, "origin", where)
+        if not all(abs(v) <= MAX_MAP_SIZE for v in self.origin):
+            raise MapError(f"{where}: origin {self.origin} must lie within {MAX_MAP_SIZE:g} of (0, 0)")
+        return where
 
-        box = shapely.box(0.0, 0.0, self.width, self.height)
-        polygons, vertex_lists = [], []
-        for index, value in enumerate(obstacles):
-            polygon, coords = _obstacle(value, index, where, self.width, self.height)
-            polygons.append(polygon)
-            vertex_lists.append(coords)
+    def _init_geometry(self, polygons, vertex_lists, union, pinches, where):
         self.obstacles = tuple(polygons)
         self._vertex_lists = vertex_lists
-
-        self._union = shapely.union_all(polygons) if polygons else shapely.Polygon()
+        box = shapely.box(*self.bounds)
+        self._union = union
         self._free = box.difference(self._union) if polygons else box
         self._boundary = self._union.boundary
         for geometry in (self._union, self._free, self._boundary):
             shapely.prepare(geometry)
+        # Pinch points (blocked points; raster maps): None when there are none, so other maps pay nothing.
+        pinch_xy = [_point(p, f"pinch {k}", where) for k, p in enumerate(pinches)]
+        self.pinches = tuple(pinch_xy)
+        self._pinches = None
+        if pinch_xy:
+            self._pinches = shapely.multipoints(np.array(pinch_xy, dtype=float))
+            shapely.prepare(self._pinches)
 
+    def _init_query(self, start, goal, where):
         self.start = _point(start, "start", where)
         self.goal = _point(goal, "goal", where)
         for label, point in (("start", self.start), ("goal", self.goal)):
@@ -225,10 +283,14 @@ class PolygonMap:
 
     def _check_query_point(self, label, point, where):
         x, y = point
-        if not (0.0 <= x <= self.width and 0.0 <= y <= self.height):
+        x0, y0, x1, y1 = self.bounds
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
             raise MapError(
-                f"{where}: {label} {point} lies outside the map [0, {self.width:g}] x [0, {self.height:g}]"
+                f"{where}: {label} {point} lies outside the map {_extent_text(self.origin, self.width, self.height)}"
             )
+        if self._pinches is not None and point in self.pinches:
+            raise MapError(f"{where}: {label} {point} lies on a pinch point (two obstacles touching at a "
+                           "corner there block it); start and goal must be free")
         if not self.is_free(point):
             inside = [i for i, p in enumerate(self.obstacles) if p.contains(shapely.Point(point))]
             place = f"inside obstacle {inside[0]}" if inside else "in the obstacle region (no free space around it)"
@@ -244,7 +306,8 @@ class PolygonMap:
     @property
     def bounds(self):
         """``(xmin, ymin, xmax, ymax)`` of the map."""
-        return (0.0, 0.0, self.width, self.height)
+        x0, y0 = self.origin
+        return (x0, y0, x0 + self.width, y0 + self.height)
 
     @property
     def free_region(self):
@@ -257,8 +320,9 @@ class PolygonMap:
         return self._union
 
     def _in_bounds(self, xy):
-        return ((xy[:, 0] >= 0.0) & (xy[:, 0] <= self.width)
-                & (xy[:, 1] >= 0.0) & (xy[:, 1] <= self.height))
+        x0, y0, x1, y1 = self.bounds
+        return ((xy[:, 0] >= x0) & (xy[:, 0] <= x1)
+                & (xy[:, 1] >= y0) & (xy[:, 1] <= y1))
 
     def points_free(self, points, clearance=0.0):
         """Vectorized :meth:`is_free`: a boolean array, one entry per row of ``points`` (n x 2).
@@ -277,6 +341,8 @@ class PolygonMap:
             ok[idx] = self._in_bounds(xy[idx])
             if self.obstacles:
                 ok[idx] &= shapely.distance(self._union, shapely.points(xy[idx])) >= eps
+        if self._pinches is not None:
+            ok[idx] &= ~shapely.intersects_xy(self._pinches, xy[idx, 0], xy[idx, 1])
         return ok
 
     def segments_free(self, starts, ends, clearance=0.0):
@@ -301,7 +367,10 @@ class PolygonMap:
     def motion_free(self, x1, y1, x2, y2, clearance=0.0):
         """:meth:`segment_free` for one segment given as four floats: the OMPL motion validator's fast path."""
         if clearance == 0.0 and math.isfinite(x1 + y1 + x2 + y2):
-            return bool(lib.covers(self._free, lib.linestrings(np.array([[x1, y1], [x2, y2]]), _NAN_ALLOW)))
+            line = lib.linestrings(np.array([[x1, y1], [x2, y2]]), _NAN_ALLOW)
+            if self._pinches is not None:
+                return bool(lib.covers(self._free, line)) and not bool(lib.intersects(self._pinches, line))
+            return bool(lib.covers(self._free, line))
         return self.segment_free((x1, y1), (x2, y2), clearance)
 
     def pairs_free(self, points, pairs, clearance=0.0):
@@ -319,11 +388,17 @@ class PolygonMap:
         # zero-length segment as its point, so one `covers` is the whole test.
         if len(coords) == 0:
             return np.zeros(0, dtype=bool)
+        if self._pinches is not None:
+            lines = lib.linestrings(coords, _NAN_ALLOW)
+            free = lib.covers(self._free, lines) if eps == 0.0 else self._finite_segments_free_eps(coords, lines, eps)
+            return free & ~lib.intersects(self._pinches, lines)
         if eps == 0.0:
             # shapely.lib is shapely's C layer: the public wrappers add ~4 us per call, which is
             # most of the cost of testing a few segments (measured on map3).
             return lib.covers(self._free, lib.linestrings(coords, _NAN_ALLOW))
-        lines = shapely.linestrings(coords)
+        return self._finite_segments_free_eps(coords, shapely.linestrings(coords), eps)
+
+    def _finite_segments_free_eps(self, coords, lines, eps):
         flat = coords.reshape(-1, 2)
         inside = self._in_bounds(flat).reshape(-1, 2).all(axis=1)
         if not self.obstacles:
