@@ -61,6 +61,7 @@ _NAN_ALLOW = np.intc(0)  # shapely.lib's code for HandleNaN.allow
 _REQUIRED_FIELDS = ("version", "width", "height", "start", "goal", "obstacles")
 _OPTIONAL_FIELDS = ("format", "name", "description", "step")
 _BUNDLED_DIR = "bundled_maps"
+_IMAGE_MAP_SUFFIXES = (".yaml", ".yml", ".pgm", ".ppm", ".png")  # load_map hands these to image_maps
 
 
 def check_clearance(clearance):
@@ -549,14 +550,22 @@ def bundled_map_names():
     return sorted(p.stem for p in directory.glob("*.json")) if directory.is_dir() else []
 
 
-def load_map(name_or_path):
+def load_map(name_or_path, *, start=None, goal=None, step=None):
     """Load a bundled map by name (``"map1"`` .. ``"map4"``) or a map file by path.
+
+    A ``.yaml``/``.yml`` (ROS map_server) or ``.pgm``/``.ppm``/``.png`` path is
+    an image map (:func:`ptr_ompl.image_maps.load_image_map`): it needs
+    ``start`` and ``goal``, and takes ``step``. They are ignored for JSON maps.
 
     >>> load_map("map3").name
     'map3'
     """
     if isinstance(name_or_path, PolygonMap):
         return name_or_path
+    if isinstance(name_or_path, (str, Path)) and Path(name_or_path).suffix.lower() in _IMAGE_MAP_SUFFIXES:
+        from .image_maps import load_image_map  # Pillow and PyYAML are only imported for image maps
+
+        return load_image_map(name_or_path, start=start, goal=goal, step=step)
     if not isinstance(name_or_path, (str, Path)):
         raise MapError(f"map {name_or_path!r} must be a bundled map name or a file path")
     text = str(name_or_path)
