@@ -389,6 +389,21 @@ def speed_report(size=1000, *, repeats=3, out=sys.stdout):
         world = polygon_map_from_grid(grid, start=start, goal=goal, name="maze")
         best = min(best, time.perf_counter() - t)
     print(f"PolygonMap from the grid (polygonize + free region + prepare): {best:.3f} s", file=out)
+    import tempfile
+    from pathlib import Path
+
+    from PIL import Image
+
+    from .image_maps import load_image_map
+    with tempfile.TemporaryDirectory() as tmp:
+        pgm = Path(tmp) / "maze.pgm"
+        Image.fromarray(np.where(grid, 0, 255).astype(np.uint8)).save(pgm)
+        best = math.inf
+        for _ in range(repeats):
+            t = time.perf_counter()
+            load_image_map(pgm, start=start, goal=goal)
+            best = min(best, time.perf_counter() - t)
+    print(f"load_image_map of it as a PGM (read + threshold + polygonize + PolygonMap): {best:.3f} s", file=out)
     for label, w in (("maze", world), ("map1", load_map("map1"))):
         rng = np.random.default_rng(0)
         x0, y0, x1, y1 = w.bounds
