@@ -253,3 +253,35 @@ def load_image_map(path, *, start=None, goal=None, step=None, unknown_free=False
         return polygon_map_from_grid(grid, start=start, goal=goal, step=step, name=path.stem, source=path.name)
     raise MapError(f"{path}: unsupported map format {path.suffix or '(no suffix)'!r}; supported: .json, "
                    f"{', '.join(YAML_SUFFIXES + IMAGE_SUFFIXES)}")
+
+
+def make_bundled_image_maps(directory):
+    """Write the two bundled image maps (seeded, reproducible) into ``directory``.
+
+    ``maze.pgm``/``maze.yaml``: :func:`ptr_ompl.raster.maze_grid` (60 x 60 cells,
+    4-px corridors, 2-px walls, seed 0: 362 x 362 px), 0.1 m per pixel,
+    origin (0, 0). ``floorplan.pgm``/``floorplan.yaml``:
+    :func:`ptr_ompl.raster.floorplan_grid` (240 x 360 px, seed 0) with a
+    band of unknown cells (value 205) along one inner wall and two diagonal
+    pixel pairs (pinches), 0.05 m per pixel, origin (-9, -6). Free pixels are
+    254, occupied 0, as ROS's map_saver writes them.
+    """
+    from PIL import Image
+
+    from .raster import floorplan_grid, maze_grid
+
+    directory = Path(directory)
+    maze = maze_grid(60, corridor=4, wall=2, seed=0)
+    Image.fromarray(np.where(maze, 0, 254).astype(np.uint8)).save(directory / "maze.pgm")
+    (directory / "maze.yaml").write_text(
+        "image: maze.pgm\nresolution: 0.1\norigin: [0.0, 0.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n", encoding="utf-8")
+    plan = floorplan_grid(seed=0)
+    values = np.where(plan, 0, 254).astype(np.uint8)
+    values[100:104, 40:80] = 205                         # unknown: occupied unless unknown_free
+    for r, c in ((60, 300), (180, 200)):                 # two diagonal pairs: pinch points
+        values[r, c] = values[r + 1, c + 1] = 0
+    Image.fromarray(values).save(directory / "floorplan.pgm")
+    (directory / "floorplan.yaml").write_text(
+        "image: floorplan.pgm\nresolution: 0.05\norigin: [-9.0, -6.0, 0.0]\nnegate: 0\n"
+        "occupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n", encoding="utf-8")

@@ -212,3 +212,17 @@ def test_rrt_on_an_image_map_and_every_post_processor_stays_exactly_valid(tmp_pa
         path = og.PathGeometric(ss.getSolutionPath())
         run(path)
         assert world.path_free(path_to_array(path)), name
+
+
+def test_bundled_image_maps_are_reproduced_by_their_generator(tmp_path):
+    from pathlib import Path
+
+    from ptr_ompl.image_maps import make_bundled_image_maps
+
+    make_bundled_image_maps(tmp_path)
+    maps = Path(__file__).resolve().parent.parent / "maps"
+    for name in ("maze.pgm", "maze.yaml", "floorplan.pgm", "floorplan.yaml"):
+        assert (tmp_path / name).read_bytes() == (maps / name).read_bytes(), name
+    maze = load_map(maps / "maze.yaml", start=(0.4, 35.8), goal=(35.8, 0.4))
+    plan = load_map(maps / "floorplan.yaml", start=(-8.5, -5.5), goal=(8.5, 5.5))
+    assert maze.bounds == pytest.approx((0, 0, 36.2, 36.2)) and len(plan.pinches) == 2
