@@ -157,7 +157,7 @@ MAP_FILE_CASES = [
     Case("obstacles-object", with_(obstacles={}), MapError, (FILE, "obstacles {}", "list of polygons")),
     Case("obstacle-flat-list", with_(obstacles=[[40, 40, 60, 40, 60, 60]]), MapError,
          (FILE, "obstacle 0 vertex 0 40", "pair of numbers")),
-    Case("obstacle-object", with_(obstacles=[{"points": SQUARE}]), MapError, (FILE, "obstacle 0", "pair")),
+    Case("obstacle-object", with_(obstacles=[{"points": SQUARE}]), MapError, (FILE, "obstacle 0", "must have a 'shell'")),
     Case("vertex-3d", with_(obstacles=[[[40, 40, 1], [60, 40, 1], [60, 60, 1]]]), MapError,
          (FILE, "obstacle 0 vertex 0 [40, 40, 1]", "pair")),
     Case("name-number", with_(name=3), MapError, (FILE, "name 3 must be a string")),
@@ -360,7 +360,7 @@ def test_cli_unsolvable_map_says_so_on_stdout_with_exit_1(tmp_path):
 API_MAP_CASES = [
     Case("polygon-with-hole", dict(obstacles=[shapely.Polygon([(20, 20), (80, 20), (80, 80), (20, 80)],
                                                              [[(30, 30), (70, 30), (70, 70), (30, 70)]])]),
-         MapError, ("obstacle 0 has 1 hole(s)", "without holes")),
+         None, accepted=lambda w: w.is_free((50, 50)) and not w.is_free((25, 50))),
     Case("multipolygon", dict(obstacles=[shapely.MultiPolygon([shapely.box(40, 40, 50, 50)])]), MapError,
          ("obstacle 0 is a MultiPolygon", "must be Polygons")),
     Case("obstacles-string", dict(obstacles="square"), MapError, ("obstacles 'square' must be a list of polygons",)),

@@ -140,7 +140,9 @@ class TestValidation:
         ([[(0, 0), (10, 0), (5,)]], "pair of numbers"),
         (["abc"], "list of"),
         ([shapely.Point(1, 1)], "Point"),
-        ([shapely.box(10, 10, 50, 50).difference(shapely.box(20, 20, 30, 30))], "hole"),
+        ([{"shell": [(10, 10), (50, 10), (50, 50)], "holes": [[(60, 60), (70, 60), (70, 70)]]}], "holes must lie inside"),
+        ([{"shell": [(10, 10), (50, 10), (50, 50)], "colour": "red"}], "must have a 'shell'"),
+        ([{"holes": []}], "must have a 'shell'"),
     ])
     def test_bad_obstacles(self, obs, rule):
         with pytest.raises(MapError, match=rule) as info:
@@ -239,3 +241,30 @@ def test_bundled_maps_are_the_papers_four():
     for name in bundled_map_names():
         w = load_map(name)
         assert w.name == name and (w.width, w.height, w.step) == (600, 600, 30)
+
+
+def test_an_obstacle_with_a_hole_keeps_the_hole_free_and_round_trips(tmp_path):
+    ring = shapely.box(10, 10, 50, 50).difference(shapely.box(20, 20, 40, 40))
+    world = PolygonMap(100, 100, [ring], (5, 5), (30, 30), name="ring")   # the goal lies in the hole
+    assert world.is_free((30, 30)) and not world.is_free((15, 30))
+    assert not world.segment_free((5, 5), (30, 30))                  # the ring is in the way
+    assert world.segment_free((21, 21), (39, 39))                    # inside the hole
+    world.to_file(tmp_path / "ring.json")
+    again = PolygonMap.from_file(tmp_path / "ring.json")
+    assert again.to_dict() == world.to_dict()
+    assert again.free_region.equals(world.free_region)
+    assert isinstance(world.to_dict()["obstacles"][0], dict)          # {"shell": ..., "holes": ...}
+
+
+def test_origin_and_pinches_move_the_map_and_block_the_corner(tmp_path):
+    # two squares touching at (0, 0), the map's centre: the corner is a pinch point
+    world = PolygonMap(20, 20, [[(-10, -10), (0, -10), (0, 0), (-10, 0)], [(0, 0), (10, 0), (10, 10), (0, 10)]],
+                       (-5, 5), (5, -5), origin=(-10, -10), pinches=[(0, 0)], name="pinch")
+    assert world.bounds == (-10.0, -10.0, 10.0, 10.0)
+    assert not world.segment_free((-5, 5), (5, -5))                  # through the pinch
+    assert world.segment_free((-5, 5), (-1, 1)) and not world.is_free((0, 0))
+    assert not world.is_free((-10.5, 0))                              # outside the moved map
+    world.to_file(tmp_path / "pinch.json")
+    again = PolygonMap.from_file(tmp_path / "pinch.json")
+    assert again.pinches == world.pinches and again.origin == world.origin
+    assert not again.segment_free((-5, 5), (5, -5))

@@ -1,23 +1,29 @@
-"""Loading maps: the bundled ones by name, map files by path.
+"""Loading maps: the bundled ones by name, map files by path, image maps.
 
 >>> bundled_map_names()
 ['map1', 'map2', 'map3', 'map4']
+>>> bundled_map_names(images=True)
+['floorplan', 'map1', 'map2', 'map3', 'map4', 'maze']
 >>> load_map("map3").name
 'map3'
 """
 
 from __future__ import annotations
 
+import json
 from importlib import resources
 from pathlib import Path
 
 from ..errors import MapError
+from .map_file import read_map_json
 from .polygon_map import PolygonMap
 
-__all__ = ["BUNDLED_DIR", "bundled_dir", "bundled_map_names", "load_map"]
+__all__ = ["BUNDLED_DIR", "IMAGE_MAP_SUFFIXES", "bundled_dir", "bundled_map_names", "load_map"]
 
 # Where the wheel puts the repository's maps/ folder (pyproject.toml's force-include).
 BUNDLED_DIR = "bundled_maps"
+# load_map hands these to maps.images
+IMAGE_MAP_SUFFIXES = (".yaml", ".yml", ".pgm", ".ppm", ".png")
 
 
 def bundled_dir():
@@ -28,27 +34,68 @@ def bundled_dir():
     return Path(__file__).resolve().parents[2] / "maps"  # a source checkout
 
 
-def bundled_map_names():
-    """Names of the maps shipped with ptr_ompl, sorted (``["map1", ..., "map4"]``)."""
-    directory = bundled_dir()
-    return sorted(p.stem for p in directory.glob("*.json")) if directory.is_dir() else []
+def bundled_map_names(images=False):
+    """Names of the maps shipped with ptr_ompl, sorted: the paper's four (``["map1", ..., "map4"]``).
 
-
-def load_map(name_or_path):
-    """Load a bundled map by name (``"map1"`` .. ``"map4"``) or a map file by path.
-
-    >>> load_map("map3").name
-    'map3'
+    With ``images=True`` also the image maps of ``maps/images/`` (a maze and a floor plan, loaded from
+    their ROS YAML through the JSON files beside them).
     """
+    directory = bundled_dir()
+    names = [p.stem for p in directory.glob("*.json")] if directory.is_dir() else []
+    if images and (directory / "images").is_dir():
+        names += [p.stem for p in (directory / "images").glob("*.json")]
+    return sorted(names)
+
+
+def _bundled_path(name):
+    for folder in (bundled_dir(), bundled_dir() / "images"):
+        if (folder / f"{name}.json").is_file():
+            return folder / f"{name}.json"
+    return None
+
+
+def load_map(name_or_path, *, start=None, goal=None, step=None):
+    """Load a map: a bundled one by name, a map file by path, or an image map.
+
+    A ``.yaml``/``.yml`` (ROS ``map_server``) or ``.pgm``/``.ppm``/``.png`` path
+    is an image map (:func:`ptr_ompl.maps.images.load_image_map`): it carries no
+    start or goal, so ``start`` and ``goal`` are required, and ``step``
+    defaults to 1/20 of the map's larger side. A JSON map file is either a
+    polygon map or an image source (``"image"``: an image or YAML path relative
+    to the file, with ``start``, ``goal`` and ``step``; see ``docs/maps.md``).
+    Given ``start``, ``goal`` or ``step`` replace the map's own, checked by the
+    same rules.
+
+    >>> load_map("map3", start=(20, 20)).start
+    (20.0, 20.0)
+    >>> load_map("maze").bounds
+    (0.0, 0.0, 9.8, 9.8)
+    """
+    if isinstance(name_or_path, (str, Path)) and Path(name_or_path).suffix.lower() in IMAGE_MAP_SUFFIXES:
+        from .images import load_image_map  # Pillow and PyYAML are imported only for image maps
+
+        return load_image_map(name_or_path, start=start, goal=goal, step=step)
+    world = _load_file_or_name(name_or_path)
+    if start is None and goal is None and step is None:
+        return world
+    return world.with_query(start=start, goal=goal, step=step)
+
+
+def _load_file_or_name(name_or_path):
     if isinstance(name_or_path, PolygonMap):
         return name_or_path
     if not isinstance(name_or_path, (str, Path)):
         raise MapError(f"map {name_or_path!r} must be a bundled map name or a file path")
     text = str(name_or_path)
-    if text in bundled_map_names():
-        return PolygonMap.from_file(bundled_dir() / f"{text}.json")
-    path = Path(name_or_path)
-    if path.is_file():
-        return PolygonMap.from_file(path)
-    raise MapError(f"map {text!r} is neither a bundled map ({', '.join(bundled_map_names()) or 'none'}) "
-                   "nor an existing file")
+    path = _bundled_path(text) if "/" not in text and "\\" not in text else None
+    if path is None:
+        path = Path(name_or_path)
+        if not path.is_file():
+            raise MapError(f"map {text!r} is neither a bundled map "
+                           f"({', '.join(bundled_map_names(images=True)) or 'none'}) nor an existing file")
+    data = read_map_json(path)
+    if isinstance(data, dict) and "image" in data:
+        from .images import load_image_source
+
+        return load_image_source(data, path)
+    return PolygonMap.from_dict(data, source=path.name)

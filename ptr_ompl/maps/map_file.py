@@ -20,7 +20,7 @@ __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "REQUIRED_FIELDS", "OPTIONAL_FIELDS"
 FORMAT_NAME = "ptr-ompl-map"
 FORMAT_VERSION = 1
 REQUIRED_FIELDS = ("version", "width", "height", "start", "goal", "obstacles")
-OPTIONAL_FIELDS = ("format", "name", "description", "step")
+OPTIONAL_FIELDS = ("format", "name", "description", "step", "origin", "pinches")
 
 
 def read_map_json(path):
@@ -86,9 +86,15 @@ def check_map_fields(data, where):
 
 
 def format_map_json(data):
-    """The text of a map file for the dict ``data`` (as ``PolygonMap.to_dict`` gives it): one obstacle per line."""
-    data = dict(data)
-    obstacles = data.pop("obstacles")
-    head = json.dumps(data, indent=2)[:-2]
-    rows = ",\n".join("    " + json.dumps(o) for o in obstacles)
-    return head + ',\n  "obstacles": [\n' + rows + ("\n" if rows else "") + "  ]\n}\n"
+    """The text of a map file for the dict ``data`` (as ``PolygonMap.to_dict`` gives it).
+
+    Scalars and points one per line, then every pinch point and every obstacle on a line of its own.
+    """
+    lines = []
+    for key, value in data.items():
+        if key in ("pinches", "obstacles"):
+            rows = ",\n".join("    " + json.dumps(v) for v in value)
+            lines.append(f'  "{key}": [\n' + rows + ("\n" if rows else "") + "  ]")
+        else:
+            lines.append(f"  {json.dumps(key)}: {json.dumps(value)}")
+    return "{\n" + ",\n".join(lines) + "\n}\n"

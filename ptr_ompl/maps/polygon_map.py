@@ -2,8 +2,9 @@
 
 Geometry semantics (the same in every module of ptr_ompl):
 
-* The map is the rectangle ``[0, width] x [0, height]`` (x to the right, y
-  up). Leaving it is a collision.
+* The map is the rectangle ``[x0, x0 + width] x [y0, y0 + height]`` with
+  ``origin = (x0, y0)``, default ``(0, 0)`` (x to the right, y up). Leaving it
+  is a collision.
 * Collision means overlap with the *interior* of the obstacle region (the
   union of the obstacles and everything outside the map). The free space is
   the closure of what is left: a point on an obstacle's boundary is free, and
@@ -11,7 +12,9 @@ Geometry semantics (the same in every module of ptr_ompl):
   obstacle corners. Where no free space is adjacent there is no zero-width
   gap: an edge shared by two abutting obstacles, or an obstacle edge lying on
   the map's border, is inside the obstacle region. Two obstacles that meet at
-  a single corner leave that point free.
+  a single corner leave that point free, unless it is one of the map's
+  ``pinches``: a pinch point is blocked, and no free point or segment touches
+  it (image maps list every corner where occupied pixels touch diagonally).
 * Obstacles may overlap or touch each other.
 * With a clearance ``epsilon > 0`` a point or segment is free when it lies in
   the map and its distance to every obstacle is ``>= epsilon``.
@@ -23,6 +26,7 @@ one exact GEOS predicate with no sampling resolution.
 
 from __future__ import annotations
 
+import copy
 import math
 from pathlib import Path
 
@@ -32,7 +36,7 @@ from shapely import lib
 
 from ..errors import MapError, ParameterError
 from .map_file import FORMAT_NAME, FORMAT_VERSION, check_map_fields, format_map_json, read_map_json
-from .validation import check_clearance, is_unicode_text, number, obstacle
+from .validation import check_clearance, extent_text, is_unicode_text, number, obstacle
 from .validation import point as as_point
 
 __all__ = [
@@ -51,6 +55,15 @@ MAX_MAP_SIZE = 1e9
 _NAN_ALLOW = np.intc(0)  # shapely.lib's code for HandleNaN.allow
 
 
+def _record(polygon):
+    """The file format's record of one obstacle: its vertex list, or shell and holes."""
+    shell = [list(v) for v in shapely.get_coordinates(polygon.exterior)[:-1].tolist()]
+    if not len(polygon.interiors):
+        return shell
+    return {"shell": shell, "holes": [[list(v) for v in shapely.get_coordinates(r)[:-1].tolist()]
+                                      for r in polygon.interiors]}
+
+
 class PolygonMap:
     """A 2-D polygon world with a start and a goal, checked exactly.
 
@@ -59,9 +72,9 @@ class PolygonMap:
     width, height : float
         Size of the map; it spans ``[0, width] x [0, height]``.
     obstacles : sequence
-        Obstacles as shapely ``Polygon`` objects (no holes) or vertex lists
-        ``[[x, y], ...]``. They may overlap; each must be a valid polygon
-        that lies inside the map.
+        Obstacles as shapely ``Polygon`` objects (holes allowed), vertex lists
+        ``[[x, y], ...]`` or mappings ``{"shell": [...], "holes": [[...], ...]}``.
+        They may overlap; each must be a valid polygon that lies inside the map.
     start, goal : (float, float)
         The planning query; both must be free and distinct.
     step : float, keyword-only
@@ -70,6 +83,13 @@ class PolygonMap:
         A short name used in messages and tables.
     description : str, keyword-only
         Free text kept with the map.
+    origin : (float, float), keyword-only
+        The map's lower-left corner (default ``(0, 0)``): it spans
+        ``[x0, x0 + width] x [y0, y0 + height]`` (ROS maps have a non-zero one).
+    pinches : sequence of (x, y), keyword-only
+        Blocked points: a point or segment touching one is never free (with
+        any clearance). Raster maps put one where two occupied pixels touch
+        only at a corner (see :mod:`ptr_ompl.maps.raster`); empty by default.
 
     Examples
     --------
@@ -89,7 +109,46 @@ class PolygonMap:
     """
 
     def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
-                 description="", source=None):
+                 description="", source=None, origin=(0.0, 0.0), pinches=()):
+        where = self._init_header(width, height, step, name, description, source, origin)
+        if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
+            raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
+        polygons, records = [], []
+        for index, value in enumerate(obstacles):
+            polygon, record = obstacle(value, index, where, self.width, self.height, self.origin)
+            polygons.append(polygon)
+            records.append(record)
+        union = shapely.union_all(polygons) if polygons else shapely.Polygon()
+        self._init_geometry(polygons, records, union, pinches, where)
+        self._init_query(start, goal, where)
+
+    @classmethod
+    def from_obstacle_region(cls, width, height, region, start, goal, *, step=DEFAULT_STEP, name=None,
+                             description="", source=None, origin=(0.0, 0.0), pinches=()):
+        """A map whose obstacle region is one valid shapely (Multi)Polygon, holes allowed.
+
+        The fast path for raster maps (:mod:`ptr_ompl.maps.images`): the
+        region is used as the union of the obstacles without splitting or
+        re-unioning it; its polygons (with their holes) are :attr:`obstacles`.
+        """
+        self = cls.__new__(cls)
+        where = self._init_header(width, height, step, name, description, source, origin)
+        if not isinstance(region, (shapely.Polygon, shapely.MultiPolygon)):
+            raise MapError(f"{where}: the obstacle region must be a Polygon or MultiPolygon")
+        if not region.is_empty:
+            x0, y0 = self.origin
+            xmin, ymin, xmax, ymax = region.bounds
+            if not (x0 <= xmin and y0 <= ymin and xmax <= x0 + self.width and ymax <= y0 + self.height):
+                raise MapError(f"{where}: the obstacle region extends outside the map "
+                               f"{extent_text(self.origin, self.width, self.height)}")
+            if not region.is_valid:
+                raise MapError(f"{where}: the obstacle region is not valid ({shapely.is_valid_reason(region)})")
+        polygons = list(shapely.get_parts(region)) if not region.is_empty else []
+        self._init_geometry(polygons, [_record(p) for p in polygons], region, pinches, where)
+        self._init_query(start, goal, where)
+        return self
+
+    def _init_header(self, width, height, step, name, description, source, origin):
         where = str(source) if source is not None else (name or "map")
         self.width = number(width, "width", where)
         self.height = number(height, "height", where)
@@ -112,24 +171,47 @@ class PolygonMap:
         self.name = name
         self.description = description
         self.source = source
-        if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
-            raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
+        self.origin = as_point(origin, "origin", where)
+        if not all(abs(v) <= MAX_MAP_SIZE for v in self.origin):
+            raise MapError(f"{where}: origin {self.origin} must lie within {MAX_MAP_SIZE:g} of (0, 0)")
+        return where
 
-        box = shapely.box(0.0, 0.0, self.width, self.height)
-        polygons, vertex_lists = [], []
-        for index, value in enumerate(obstacles):
-            polygon, coords = obstacle(value, index, where, self.width, self.height)
-            polygons.append(polygon)
-            vertex_lists.append(coords)
+    def _init_geometry(self, polygons, records, union, pinches, where):
         self.obstacles = tuple(polygons)
-        self._vertex_lists = vertex_lists
-
-        self._union = shapely.union_all(polygons) if polygons else shapely.Polygon()
+        self._records = records
+        box = shapely.box(*self.bounds)
+        self._union = union
         self._free = box.difference(self._union) if polygons else box
         self._boundary = self._union.boundary
         for geometry in (self._union, self._free, self._boundary):
             shapely.prepare(geometry)
+        # Pinch points (blocked points; raster maps): None when there are none, so other maps pay nothing.
+        if isinstance(pinches, (str, bytes)) or not hasattr(pinches, "__iter__"):
+            raise MapError(f"{where}: pinches {pinches!r} must be a list of [x, y] points")
+        pinch_xy = [as_point(p, f"pinch {k}", where) for k, p in enumerate(pinches)]
+        self.pinches = tuple(pinch_xy)
+        self._pinches = None
+        if pinch_xy:
+            self._pinches = shapely.multipoints(np.array(pinch_xy, dtype=float))
+            shapely.prepare(self._pinches)
 
+    def with_query(self, *, start=None, goal=None, step=None):
+        """A copy of the map with another start, goal or step (None keeps the map's own), checked as usual.
+
+        >>> world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)]], (10, 10), (90, 10))
+        >>> world.with_query(goal=(90, 90), step=5).goal
+        (90.0, 90.0)
+        """
+        other = copy.copy(self)          # the prepared geometry is shared: nothing changes it
+        where = str(self.source) if self.source is not None else (self.name or "map")
+        if step is not None:
+            other.step = number(step, "step", where)
+            if other.step <= 0:
+                raise MapError(f"{where}: step {other.step} must be positive")
+        other._init_query(self.start if start is None else start, self.goal if goal is None else goal, where)
+        return other
+
+    def _init_query(self, start, goal, where):
         self.start = as_point(start, "start", where)
         self.goal = as_point(goal, "goal", where)
         for label, xy in (("start", self.start), ("goal", self.goal)):
@@ -155,10 +237,14 @@ class PolygonMap:
         where = where if where is not None else (self.name or "map")
         xy = as_point(value, label, where)
         x, y = xy
-        if not (0.0 <= x <= self.width and 0.0 <= y <= self.height):
+        x0, y0, x1, y1 = self.bounds
+        if not (x0 <= x <= x1 and y0 <= y <= y1):
             raise MapError(
-                f"{where}: {label} {xy} lies outside the map [0, {self.width:g}] x [0, {self.height:g}]"
+                f"{where}: {label} {xy} lies outside the map {extent_text(self.origin, self.width, self.height)}"
             )
+        if self._pinches is not None and xy in self.pinches:
+            raise MapError(f"{where}: {label} {xy} lies on a pinch point (two obstacles touching at a "
+                           "corner there block it); start and goal must be free")
         if not self.is_free(xy):
             inside = [i for i, p in enumerate(self.obstacles) if p.contains(shapely.Point(xy))]
             place = f"inside obstacle {inside[0]}" if inside else "in the obstacle region (no free space around it)"
@@ -175,7 +261,8 @@ class PolygonMap:
     @property
     def bounds(self):
         """``(xmin, ymin, xmax, ymax)`` of the map."""
-        return (0.0, 0.0, self.width, self.height)
+        x0, y0 = self.origin
+        return (x0, y0, x0 + self.width, y0 + self.height)
 
     @property
     def free_region(self):
@@ -188,8 +275,9 @@ class PolygonMap:
         return self._union
 
     def _in_bounds(self, xy):
-        return ((xy[:, 0] >= 0.0) & (xy[:, 0] <= self.width)
-                & (xy[:, 1] >= 0.0) & (xy[:, 1] <= self.height))
+        x0, y0, x1, y1 = self.bounds
+        return ((xy[:, 0] >= x0) & (xy[:, 0] <= x1)
+                & (xy[:, 1] >= y0) & (xy[:, 1] <= y1))
 
     def points_free(self, points, clearance=0.0):
         """Vectorized :meth:`is_free`: a boolean array, one entry per row of ``points`` (n x 2).
@@ -208,6 +296,8 @@ class PolygonMap:
             ok[idx] = self._in_bounds(xy[idx])
             if self.obstacles:
                 ok[idx] &= shapely.distance(self._union, shapely.points(xy[idx])) >= eps
+        if self._pinches is not None:
+            ok[idx] &= ~shapely.intersects_xy(self._pinches, xy[idx, 0], xy[idx, 1])
         return ok
 
     def segments_free(self, starts, ends, clearance=0.0):
@@ -232,7 +322,10 @@ class PolygonMap:
     def motion_free(self, x1, y1, x2, y2, clearance=0.0):
         """:meth:`segment_free` for one segment given as four floats: the OMPL motion validator's fast path."""
         if clearance == 0.0 and math.isfinite(x1 + y1 + x2 + y2):
-            return bool(lib.covers(self._free, lib.linestrings(np.array([[x1, y1], [x2, y2]]), _NAN_ALLOW)))
+            line = lib.linestrings(np.array([[x1, y1], [x2, y2]]), _NAN_ALLOW)
+            if self._pinches is not None:
+                return bool(lib.covers(self._free, line)) and not bool(lib.intersects(self._pinches, line))
+            return bool(lib.covers(self._free, line))
         return self.segment_free((x1, y1), (x2, y2), clearance)
 
     def pairs_free(self, points, pairs, clearance=0.0):
@@ -259,14 +352,21 @@ class PolygonMap:
         [False, True]
         """
         # The closed free region already excludes everything outside the map, and GEOS treats a
-        # zero-length segment as its point, so one `covers` is the whole test.
+        # zero-length segment as its point, so one `covers` is the whole test (plus the pinch
+        # points, on maps that have them).
         eps = clearance
         if len(coords) == 0:
             return np.zeros(0, dtype=bool)
         if eps == 0.0:
             # shapely.lib is shapely's C layer: the public wrappers add ~4 us per call, which is
             # most of the cost of testing a few segments (measured on map3).
-            return lib.covers(self._free, lib.linestrings(coords, _NAN_ALLOW))
+            lines = lib.linestrings(coords, _NAN_ALLOW)
+            free = lib.covers(self._free, lines)
+            if self._pinches is not None:
+                free &= ~lib.intersects(self._pinches, lines)
+            return free
+        # With a clearance, the distance to the union keeps a segment off the pinch points too:
+        # they lie on the union's boundary.
         lines = shapely.linestrings(coords)
         flat = coords.reshape(-1, 2)
         inside = self._in_bounds(flat).reshape(-1, 2).all(axis=1)
@@ -325,11 +425,13 @@ class PolygonMap:
             data["name"] = self.name
         if self.description:
             data["description"] = self.description
-        data.update({
-            "width": self.width, "height": self.height, "step": self.step,
-            "start": list(self.start), "goal": list(self.goal),
-            "obstacles": [[list(v) for v in coords] for coords in self._vertex_lists],
-        })
+        data.update({"width": self.width, "height": self.height, "step": self.step})
+        if self.origin != (0.0, 0.0):
+            data["origin"] = list(self.origin)
+        data.update({"start": list(self.start), "goal": list(self.goal)})
+        if self.pinches:
+            data["pinches"] = [list(p) for p in self.pinches]
+        data["obstacles"] = self._records
         return data
 
     def to_file(self, path):
@@ -342,7 +444,8 @@ class PolygonMap:
         check_map_fields(data, str(source) if source is not None else "map")
         return cls(data["width"], data["height"], data["obstacles"], data["start"], data["goal"],
                    step=data.get("step", DEFAULT_STEP), name=data.get("name"),
-                   description=data.get("description", ""), source=source)
+                   description=data.get("description", ""), source=source,
+                   origin=data.get("origin", (0.0, 0.0)), pinches=data.get("pinches", ()))
 
     @classmethod
     def from_file(cls, path):
