@@ -10,6 +10,11 @@ from ptr_ompl import PolygonMap
 
 SIZE = 100.0
 
+# The property tests on generated worlds assert that at least this share of their results keeps more than
+# two points (issue 12): a generator that drifts back to straight, unobstructed answers fails them.
+NONTRIVIAL_SHARE = 0.8
+SHARE_SAMPLE = 40          # draws of the generator that the share tests look at
+
 
 @st.composite
 def obstacles(draw, *, size=SIZE, max_count=8):
@@ -59,9 +64,92 @@ def random_walk(world, start, rng, *, steps=40, step=12.0):
     return points
 
 
+def _inside(points, size, margin):
+    return all(margin <= c <= size - margin for p in points for c in p)
+
+
+def blocked_world(rng, *, size=SIZE, max_clutter=6):
+    """A PolygonMap whose start does not see its goal, and a valid winding path between them.
+
+    Built so that something is in the way: a wall (a rectangle) straddles the
+    straight start-goal segment, the path goes around one of its ends (legs
+    start -> before the wall -> past it -> goal, each leg cut into pieces
+    shifted sideways at random while they stay free), and up to
+    ``max_clutter`` random rectangles and triangles lie off the path. Any
+    valid result of a post-processor therefore keeps more than two points.
+    Returns ``(world, points)``; deterministic in ``rng``.
+    """
+    import shapely
+
+    while True:
+        start = rng.uniform(5, size - 5, 2)
+        angle = rng.uniform(0, 2 * math.pi)
+        u = np.array([math.cos(angle), math.sin(angle)])
+        n = np.array([-u[1], u[0]])
+        goal = start + rng.uniform(45, 95) * u
+        if not _inside([goal], size, 5):
+            continue
+        centre = start + rng.uniform(0.35, 0.65) * math.dist(start, goal) * u
+        half = rng.uniform(1.0, 4.0)                            # half the wall's thickness
+        reach = rng.uniform(4.0, 30.0, 2)                       # how far it reaches to either side
+        wall = [centre + a * half * u + b * n for a, b in ((-1, -reach[0]), (1, -reach[0]), (1, reach[1]),
+                                                          (-1, reach[1]))]
+        side = int(rng.integers(2))
+        margin = rng.uniform(2.0, 8.0)
+        for s in (side, 1 - side):
+            sign = 1 if s else -1
+            lateral = sign * (reach[s] + margin) * n
+            p1, p2 = centre - (half + margin) * u + lateral, centre + (half + margin) * u + lateral
+            if _inside(wall, size, 0.5) and _inside([p1, p2], size, 1.0):
+                break
+        else:
+            continue
+        obs = [[tuple(map(float, v)) for v in wall]]
+        route = [tuple(map(float, p)) for p in (start, p1, p2, goal)]
+        corridor = shapely.LineString(route).buffer(1.0)
+        for _ in range(int(rng.integers(0, max_clutter + 1))):
+            if rng.random() < 0.5:
+                x0, y0 = rng.uniform(0, size - 3, 2)
+                w, h = rng.uniform(2, 25, 2)
+                shape = [(x0, y0), (min(x0 + w, size), y0), (min(x0 + w, size), min(y0 + h, size)),
+                         (x0, min(y0 + h, size))]
+            else:
+                shape = [tuple(rng.uniform(0, size, 2)) for _ in range(3)]
+            polygon = shapely.Polygon(shape)
+            if polygon.area > 2.0 and polygon.is_valid and not polygon.intersects(corridor):
+                obs.append([tuple(map(float, v)) for v in shape])
+        world = PolygonMap(size, size, obs, route[0], route[-1], name="generated")
+        points = [route[0]]
+        for a, b in zip(route[:-1], route[1:]):
+            a, b = np.array(a), np.array(b)
+            pieces = int(rng.integers(1, 6))
+            across = np.array([-(b - a)[1], (b - a)[0]]) / math.dist(a, b)
+            for k in range(1, pieces):
+                candidate = a + (b - a) * k / pieces + rng.normal(0, 4.0) * across
+                target = tuple(map(float, b))
+                if (_inside([candidate], size, 0.5) and world.segment_free(points[-1], candidate)
+                        and world.segment_free(candidate, target)):
+                    points.append(tuple(map(float, candidate)))
+            points.append(tuple(map(float, b)))
+        if world.path_free(points) and not world.segment_free(points[0], points[-1]):
+            return world, points
+
+
 @st.composite
 def worlds_with_paths(draw, *, size=SIZE):
-    """A PolygonMap and a valid path of >= 3 points in it (the map's start and goal are the path's ends)."""
+    """A PolygonMap and a valid path of >= 4 points in it whose start does not see its end.
+
+    See :func:`blocked_world`; :func:`random_walk_worlds` draws the old, mostly unobstructed, random walks.
+    """
+    return blocked_world(np.random.default_rng(draw(st.integers(0, 2**32 - 1))), size=size)
+
+
+@st.composite
+def random_walk_worlds(draw, *, size=SIZE):
+    """A PolygonMap and a valid random walk of >= 3 points in it (the map's start and goal are its ends).
+
+    Random obstacles and a random walk: the walk's end nearly always sees its start.
+    """
     obs = draw(obstacles(size=size))
     rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
     probe = probe_world(obs, size)  # only its free-space tests are used
@@ -70,6 +158,22 @@ def worlds_with_paths(draw, *, size=SIZE):
     points = random_walk(probe, start, rng, steps=draw(st.integers(2, 40)))
     assume(len(points) >= 3 and points[0] != points[-1])
     return PolygonMap(size, size, obs, points[0], points[-1], name="generated"), points
+
+
+def sample(strategy, count):
+    """``count`` draws of ``strategy`` in a fixed sequence (hypothesis derandomized), for share tests."""
+    from hypothesis import HealthCheck, given, settings
+
+    drawn = []
+
+    @settings(max_examples=count, derandomize=True, database=None, deadline=None,
+              suppress_health_check=list(HealthCheck))
+    @given(strategy)
+    def collect(case):
+        drawn.append(case)
+
+    collect()
+    return drawn
 
 
 def polyline_length(points):
