@@ -287,6 +287,15 @@ def test_detours_that_enclose_nothing_do_not_change_the_string(case, data):
     assert homotopic_shortest_path(w, detoured).tolist() == out.tolist()
 
 
+def test_generated_worlds_give_strings_that_bend():
+    # The properties on worlds_with_paths are only worth something if the string is not the straight segment.
+    from worlds import NONTRIVIAL_SHARE, SHARE_SAMPLE, sample
+
+    cases = sample(worlds_with_paths(), SHARE_SAMPLE)
+    nontrivial = sum(len(homotopic_shortest_path(w, points)) > 2 for w, points in cases)
+    assert nontrivial >= NONTRIVIAL_SHARE * len(cases), f"{nontrivial}/{len(cases)} strings keep > 2 points"
+
+
 # -- the OMPL post-processor ------------------------------------------------------------------------
 
 

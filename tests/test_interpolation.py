@@ -365,6 +365,20 @@ def test_vectorized_and_scalar_callables_agree(case):
     assert pull_vertices(points, free, lazy=True, distance_many=same_lengths) == scalar
 
 
+def test_generated_worlds_leave_every_method_more_than_two_points():
+    # The properties above are only worth something if their results are not the straight segment.
+    from worlds import NONTRIVIAL_SHARE, SHARE_SAMPLE, sample
+
+    cases = sample(worlds_with_paths(), SHARE_SAMPLE)
+    methods = {"midpoint": lambda w, p: midpoint_interpolation(p, segment_test(w)),
+               "bidirectional": lambda w, p: bidirectional_interpolation(p, segment_test(w)),
+               "pull": pull,
+               "subsequence": lambda w, p: shortest_subsequence(p, segment_test(w), window=None)}
+    for name, method in methods.items():
+        nontrivial = sum(len(method(world, points)) > 2 for world, points in cases)
+        assert nontrivial >= NONTRIVIAL_SHARE * len(cases), f"{name}: {nontrivial}/{len(cases)} keep > 2 points"
+
+
 # -- OMPL ----------------------------------------------------------------------------------------
 
 

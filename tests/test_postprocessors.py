@@ -144,6 +144,20 @@ def test_properties_on_generated_worlds(case):
     assert polyline_length(xy) == pytest.approx(path.length())
 
 
+def test_generated_worlds_leave_ptr_more_than_two_points():
+    # The property above is only worth something if its results are not the straight segment.
+    from worlds import NONTRIVIAL_SHARE, SHARE_SAMPLE, sample
+
+    kept = []
+    for world, points in sample(worlds_with_paths(), SHARE_SAMPLE):
+        si = world.simple_setup().getSpaceInformation()
+        path = path_from_array(si, points)
+        PostTriangularRewiring(si).rewire(path)
+        kept.append(path.getStateCount())
+    nontrivial = sum(k > 2 for k in kept)
+    assert nontrivial >= NONTRIVIAL_SHARE * len(kept), f"{nontrivial}/{len(kept)} results keep > 2 points"
+
+
 def box_world_3d():
     """R^3 with one box obstacle, a Python validity callback and OMPL's discrete motion validator."""
     space = ob.RealVectorStateSpace(3)

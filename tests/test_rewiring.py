@@ -121,6 +121,16 @@ def test_geometric_properties_on_generated_worlds(case):
     assert stats.removed == len(points) - len(result)
 
 
+def test_generated_worlds_leave_ptr_more_than_two_points():
+    # The property above is only worth something if its results are not the straight segment.
+    from worlds import NONTRIVIAL_SHARE, SHARE_SAMPLE, sample
+
+    kept = [len(post_triangular_rewiring(points, world.segment_free))
+            for world, points in sample(worlds_with_paths(), SHARE_SAMPLE)]
+    nontrivial = sum(k > 2 for k in kept)
+    assert nontrivial >= NONTRIVIAL_SHARE * len(kept), f"{nontrivial}/{len(kept)} results keep > 2 points"
+
+
 def test_batched_counts_no_call_for_a_pass_that_tests_nothing():
     serial, batched = RewireStats(), RewireStats()
     assert post_triangular_rewiring([0, 1, 2], always, stats=serial) == [0, 2]
