@@ -584,3 +584,48 @@ def test_se2_space_through_si():
 
 def test_default_tolerances_are_relative_shares():
     assert 0.0 < DEFAULT_MIDPOINT_TOLERANCE < DEFAULT_TOLERANCE < SECOND_CALL_GAIN
+
+
+# -- bidirectional is not forward-only (issue 12) ------------------------------------------------------
+#
+# Six points on an arc, pebbles (1 x 1 squares) on the chords that must be blocked: besides the path's
+# own legs, the only free chords are 0-3, 1-3, 1-5 and 3-5. A resolution above every leg's length turns
+# off the interpolation points, so each pass is a PTR pass (delete the parent when child sees ancestor,
+# else move on), and tolerance 0 stops only when nothing changes. By hand:
+#   forward pass on 0 1 2 3 4 5: 0-2 blocked, move on; 1-3 free, drop 2; 1-4 blocked, move on;
+#     3-5 free, drop 4                                                          -> 0 1 3 5
+#   forward only, pass 2: 0-3 free, drop 1; 0-5 blocked                        -> 0 3 5
+#     pass 3: 0-5 blocked, no change: stop                                      => 0 3 5
+#   bidirectional, pass 2 runs backward on 5 3 1 0: 5-1 free, drop 3; 5-0 blocked -> 0 1 5
+#     then a forward and a backward pass see only 0-5, blocked: stop              => 0 1 5
+ARC = [(12.4, 36.3), (23.2, 20.3), (40.3, 11.2), (59.7, 11.2), (76.8, 20.3), (87.6, 36.3)]
+ARC_FREE_CHORDS = {(0, 3), (1, 3), (1, 5), (3, 5)}
+PEBBLES = PolygonMap(100, 100, [rect(x - 0.5, y - 0.5, x + 0.5, y + 0.5) for x, y in
+                                [(26.4, 23.8), (44.6, 28.3), (50.0, 36.3), (50.0, 20.3), (58.5, 15.8), (63.9, 23.8)]],
+                     ARC[0], ARC[-1], name="pebbles on an arc")
+NO_INTERPOLATION = {"resolution": 1e6, "tolerance": 0.0}
+
+
+def test_the_arc_has_the_visibility_the_derivation_assumes():
+    for i in range(len(ARC)):
+        for j in range(i + 1, len(ARC)):
+            assert PEBBLES.segment_free(ARC[i], ARC[j]) == (j == i + 1 or (i, j) in ARC_FREE_CHORDS), (i, j)
+
+
+def test_bidirectional_passes_differ_from_forward_passes_as_derived():
+    free = segment_test(PEBBLES)
+    forward_stats, both_stats = RewireStats(), RewireStats()
+    forward = midpoint_interpolation(ARC, free, stats=forward_stats, **NO_INTERPOLATION)
+    both = bidirectional_interpolation(ARC, free, stats=both_stats, **NO_INTERPOLATION)
+    assert forward == [ARC[0], ARC[3], ARC[5]]
+    assert both == [ARC[0], ARC[1], ARC[5]]
+    assert (forward_stats.passes, both_stats.passes) == (3, 4)
+    assert forward_stats.inserted == both_stats.inserted == 0
+
+
+@pytest.mark.parametrize("cls, expected", [(MidpointInterpolation, [0, 3, 5]), (BidirectionalInterpolation, [0, 1, 5])])
+def test_the_ompl_classes_run_the_passes_as_derived(cls, expected):
+    si = PEBBLES.simple_setup().getSpaceInformation()
+    path = path_from_array(si, ARC)
+    assert cls(si, **NO_INTERPOLATION).rewire(path) is True
+    assert path_to_array(path).tolist() == [list(ARC[i]) for i in expected]
