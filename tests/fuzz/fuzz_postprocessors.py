@@ -11,7 +11,12 @@ outside the map, duplicates, shuffles, truncation to 0-2 states), random
 options (``check_input``, ``clearance`` including invalid ones), and one of
 three spaces: the exact polygon space, the same world behind OMPL's default
 discrete motion validator (the generic ``si.checkMotion`` path), or a path
-from a foreign space (R^3, SE(2)). Every registered post-processor must then
+from a foreign space (R^3, SE(2)). About half the examples are instead left
+valid (the walk as drawn, the polygon space, a clearance the post-processor
+supports): each of those must be processed, and the run fails unless valid
+inputs and processed ones each make up at least 40% of the examples
+(``MIN_VALID_SHARE``, ``MIN_PROCESSED_SHARE``), so that refusing every path
+cannot pass. Every registered post-processor must then
 either raise a :class:`PtrOmplError` or return a bool with the path
 
 * keeping its end points,
@@ -25,6 +30,7 @@ either raise a :class:`PtrOmplError` or return a bool with the path
 from __future__ import annotations
 
 import argparse
+import collections
 import math
 import sys
 from pathlib import Path
@@ -67,11 +73,21 @@ def hostile_cases(draw):
     assume(len(points) >= 2 and points[0] != points[-1])
     world = PolygonMap(100, 100, obs, points[0], points[-1], name="fuzz")
     xy = np.array(points, dtype=float)
-    for _ in range(draw(st.integers(0, 3))):
-        xy = damage(xy, draw(st.sampled_from(DAMAGE)), rng, world)
+    name = draw(st.sampled_from(sorted(ptr_ompl.POST_PROCESSORS)))
+    if draw(st.booleans()):         # about half the cases: the valid walk, in a space and with options it supports
+        return dict(world=world, xy=xy, space="polygon", check_input=draw(st.booleans()),
+                    clearance=draw(st.sampled_from(supported_clearances(name))), name=name, undamaged=True)
+    kinds = [draw(st.sampled_from(DAMAGE)) for _ in range(draw(st.integers(0, 3)))]
+    for kind in kinds:
+        xy = damage(xy, kind, rng, world)
     return dict(world=world, xy=xy, space=draw(st.sampled_from(SPACES)), check_input=draw(st.booleans()),
-                clearance=draw(st.sampled_from(CLEARANCES)),
-                name=draw(st.sampled_from(sorted(ptr_ompl.POST_PROCESSORS))))
+                clearance=draw(st.sampled_from(CLEARANCES)), name=name,
+                undamaged=all(kind == "none" for kind in kinds))
+
+
+def supported_clearances(name):
+    """The valid clearances of CLEARANCES for a post-processor (HomotopicShortestPath documents 0 only)."""
+    return (0.0,) if name == "HomotopicShortestPath" else (0.0, 0.5, 2.0)
 
 
 def damage(xy, kind, rng, world):
@@ -142,7 +158,30 @@ def is_subsequence(part, whole):
     return all(any(row == candidate for candidate in rows) for row in part)
 
 
+def must_be_processed(case):
+    """A case its post-processor may not refuse: the valid walk as drawn, in the exact polygon space, a
+    clearance it supports (HomotopicShortestPath documents clearance 0 only), any check_input."""
+    return case["undamaged"] and case["space"] == "polygon" and case["clearance"] in supported_clearances(case["name"])
+
+
+# Outcomes of the examples checked in this process: check_case's answers, and "must process" cases.
+OUTCOMES = collections.Counter()
+# Valid inputs (cases that must be processed) make up at least MIN_VALID_SHARE of the examples, and at least
+# MIN_PROCESSED_SHARE are processed (not refused): refusing everything, or a generator that stops making
+# valid inputs, fails the run. About half the draws are valid by construction. Measured: one round (50
+# examples) with seed bases 0-11: 46-72% valid, 50-78% processed; 6 s runs with bases 0, 100, ..., 400:
+# 47-64% valid, 53-70% processed. The generator without its valid half: 20-34% valid.
+MIN_VALID_SHARE = 0.40
+MIN_PROCESSED_SHARE = 0.40
+
+
 def check_case(case):
+    outcome = _check_case(case)
+    assert outcome == "processed" or not must_be_processed(case), f"a valid case was {outcome}"
+    return outcome
+
+
+def _check_case(case):
     world, xy = case["world"], case["xy"]
     cls = ptr_ompl.POST_PROCESSORS[case["name"]]
     if case["space"] in ("polygon", "r3", "se2"):
@@ -186,7 +225,23 @@ def check_case(case):
 @FUZZ_SETTINGS
 @given(hostile_cases())
 def fuzz_post_processors(case):
-    check_case(case)
+    outcome = check_case(case)
+    OUTCOMES[outcome] += 1
+    OUTCOMES["must process"] += must_be_processed(case)
+
+
+def report(outcomes):
+    """One line of counts and shares, e.g. ``examples 300: processed 90 (30%), ...``."""
+    total = sum(outcomes[k] for k in ("processed", "refused path", "refused options"))
+    parts = [f"{k} {outcomes[k]} ({outcomes[k] / max(total, 1):.0%})"
+             for k in ("processed", "refused path", "refused options", "must process")]
+    return f"examples {total}: " + ", ".join(parts)
+
+
+def shares(outcomes):
+    """(valid share, processed share) of the examples counted in ``outcomes``."""
+    total = sum(outcomes[k] for k in ("processed", "refused path", "refused options"))
+    return (outcomes["must process"] / total, outcomes["processed"] / total) if total else (0.0, 0.0)
 
 
 def main(argv=None):
@@ -197,7 +252,14 @@ def main(argv=None):
     ou.setLogLevel(ou.LogLevel.LOG_ERROR)
     seconds = args.seconds if args.seconds is not None else fuzz_seconds(DEFAULT_SECONDS)
     rounds = run_for(seconds, fuzz_post_processors)
-    print(f"post-processors {sorted(ptr_ompl.POST_PROCESSORS)}: {rounds * EXAMPLES_PER_ROUND} examples")
+    print(f"post-processors {sorted(ptr_ompl.POST_PROCESSORS)}: {rounds} rounds of {EXAMPLES_PER_ROUND}")
+    print(report(OUTCOMES))
+    valid, processed = shares(OUTCOMES)
+    if valid < MIN_VALID_SHARE or processed < MIN_PROCESSED_SHARE:
+        print(f"{valid:.0%} of the examples were valid (minimum {MIN_VALID_SHARE:.0%}) and {processed:.0%} "
+              f"processed (minimum {MIN_PROCESSED_SHARE:.0%}): the generator stopped making valid inputs, "
+              "or the post-processors refuse them", file=sys.stderr)
+        return 1
     return 0
 
 
