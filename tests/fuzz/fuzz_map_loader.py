@@ -8,6 +8,10 @@ it either raises :class:`MapError` or returns a map that keeps the format's
 promises (free, distinct start and goal; obstacles inside the map; a
 lossless round trip through the file format).
 
+About half the dicts and files are valid maps left as drawn: each must load,
+and each of these two generators must make at least ``MIN_VALID_SHARE`` of
+valid and of loaded maps (25%), so a loader that refuses everything fails.
+
 Pure Python (no OMPL), so it runs inside pytest. On demand:
 ``python tests/fuzz/fuzz_map_loader.py --seconds 600``.
 """
@@ -15,6 +19,7 @@ Pure Python (no OMPL), so it runs inside pytest. On demand:
 from __future__ import annotations
 
 import argparse
+import collections
 import json
 import sys
 import tempfile
@@ -51,20 +56,44 @@ json_values = st.recursive(
 points = st.one_of(st.tuples(numbers, numbers).map(list), json_values)
 
 
+# About half the draws (hypothesis' choice of an integer in 0-9 below 5: it leans to small ones).
+LEAVE_AS_DRAWN = st.integers(0, 9).map(lambda k: k < 5)
+GRID = [(x + 0.5, y + 0.5) for x in range(0, 100, 7) for y in range(0, 100, 7)]
+
+
 @st.composite
 def valid_map_dicts(draw):
+    """A map dict and whether it is valid: start and goal are free, distinct grid points whenever the
+    obstacles leave two, else any two points (and the map may well be invalid)."""
+    import shapely
+
     obs = draw(obstacles())
+    region = shapely.union_all([shapely.Polygon(o) for o in obs]) if obs else shapely.Polygon()
+    free = [p for p in GRID if not region.intersects(shapely.Point(p))]
+    if len(free) >= 2:
+        i, j = draw(st.lists(st.integers(0, len(free) - 1), min_size=2, max_size=2, unique=True))
+        start, goal, valid = list(free[i]), list(free[j]), True
+    else:
+        start = draw(st.tuples(st.floats(0, 100), st.floats(0, 100)).map(list))
+        goal = draw(st.tuples(st.floats(0, 100), st.floats(0, 100)).map(list))
+        valid = False
     return {"format": FORMAT_NAME, "version": 1, "name": "fuzz", "width": 100.0, "height": 100.0, "step": 30.0,
-            "start": draw(st.tuples(st.floats(0, 100), st.floats(0, 100)).map(list)),
-            "goal": draw(st.tuples(st.floats(0, 100), st.floats(0, 100)).map(list)),
-            "obstacles": [[list(v) for v in o] for o in obs]}
+            "start": start, "goal": goal, "obstacles": [[list(v) for v in o] for o in obs]}, valid
 
 
 @st.composite
 def mutated_map_dicts(draw):
     """A valid-looking map with a few fields, obstacles or vertices replaced by hostile values."""
-    data = draw(valid_map_dicts())
-    for _ in range(draw(st.integers(0, 4))):
+    return draw(flagged_map_dicts())[0]
+
+
+@st.composite
+def flagged_map_dicts(draw):
+    """``(data, valid)``: about half the maps are left as drawn (valid ones must load), the rest mutated."""
+    data, valid = draw(valid_map_dicts())
+    if draw(LEAVE_AS_DRAWN):
+        return data, valid
+    for _ in range(draw(st.integers(1, 4))):
         kind = draw(st.sampled_from(["field", "delete", "extra", "obstacle", "vertex", "coordinate", "point"]))
         if kind == "field":
             data[draw(st.sampled_from(FIELDS))] = draw(json_values)
@@ -85,12 +114,21 @@ def mutated_map_dicts(draw):
                     obs[i][k] = draw(points)
                 elif isinstance(obs[i][k], list) and obs[i][k]:
                     obs[i][k][draw(st.integers(0, len(obs[i][k]) - 1))] = draw(numbers)
-    return data
+    return data, False
 
 
 @st.composite
 def mutated_map_texts(draw):
     """The JSON text of a (mutated) map with bytes inserted, deleted or replaced."""
+    return draw(flagged_map_texts())[0]
+
+
+@st.composite
+def flagged_map_texts(draw):
+    """``(raw, valid)``: about half are the text of a map as drawn, the rest a mutated map with bytes edited."""
+    if draw(LEAVE_AS_DRAWN):
+        data, valid = draw(valid_map_dicts())
+        return json.dumps(data).encode("utf-8"), valid
     data = draw(mutated_map_dicts())
     raw = bytearray(json.dumps(data, allow_nan=True).encode("utf-8"))
     for _ in range(draw(st.integers(0, 5))):
@@ -105,7 +143,7 @@ def mutated_map_texts(draw):
             del raw[position:position + len(chunk)]
         else:
             raw[position:position + len(chunk)] = chunk
-    return bytes(raw)
+    return bytes(raw), False
 
 
 def check_map(world):
@@ -126,8 +164,9 @@ def load_dict(data):
         world = PolygonMap.from_dict(data, source="fuzz.json")
     except MapError as exc:
         assert "fuzz.json" in str(exc)
-        return
+        return "refused"
     check_map(world)
+    return "accepted"
 
 
 def load_bytes(raw, directory):
@@ -137,33 +176,67 @@ def load_bytes(raw, directory):
         world = PolygonMap.from_file(path)
     except MapError as exc:
         assert "fuzz.json" in str(exc)
-        return
+        return "refused"
     check_map(world)
+    return "accepted"
+
+
+# Per generator: examples accepted and refused, and how many were valid by construction ("must accept").
+OUTCOMES = collections.defaultdict(collections.Counter)
+# The mutated dicts and files must each be at least this share valid maps (each of which must load) and
+# loaded maps, so a loader that refuses everything fails, and so does a generator that stops making valid
+# maps. About half of each are left as drawn. Measured, one round (50 examples) with seed bases 0-15:
+# 40-90% of the dicts and 36-84% of the files valid. Arbitrary JSON values are refused (no minimum).
+MIN_VALID_SHARE = {"mutated dicts": 0.25, "mutated files": 0.25}
+
+
+def _tally(target, outcome, valid):
+    assert outcome == "accepted" or not valid, "a valid map was refused"
+    OUTCOMES[target][outcome] += 1
+    OUTCOMES[target]["must accept"] += valid
 
 
 @FUZZ_SETTINGS
-@given(mutated_map_dicts())
-def fuzz_mutated_dicts(data):
-    load_dict(data)
+@given(flagged_map_dicts())
+def fuzz_mutated_dicts(case):
+    data, valid = case
+    _tally("mutated dicts", load_dict(data), valid)
 
 
 @FUZZ_SETTINGS
 @given(json_values)
 def fuzz_arbitrary_json(data):
-    load_dict(data)
+    _tally("arbitrary JSON", load_dict(data), False)
 
 
 def fuzz_files(directory):
     @FUZZ_SETTINGS
-    @given(mutated_map_texts())
-    def fuzz_mutated_files(raw):
-        load_bytes(raw, directory)
+    @given(flagged_map_texts())
+    def fuzz_mutated_files(case):
+        raw, valid = case
+        _tally("mutated files", load_bytes(raw, directory), valid)
 
     return fuzz_mutated_files
 
 
+def shares(target):
+    """(valid share, accepted share) of one generator's examples so far."""
+    counts = OUTCOMES[target]
+    total = counts["accepted"] + counts["refused"]
+    return (counts["must accept"] / total, counts["accepted"] / total) if total else (0.0, 0.0)
+
+
+def check_shares():
+    """Raise AssertionError unless each generator with a minimum made and loaded enough valid maps."""
+    for target, minimum in MIN_VALID_SHARE.items():
+        valid, accepted = shares(target)
+        assert valid >= minimum and accepted >= minimum, \
+            f"{target}: {valid:.0%} valid, {accepted:.0%} accepted (minimum {minimum:.0%} each)"
+
+
 def run(seconds):
     """Run the three generators for ``seconds`` in all; returns rounds per generator."""
+    OUTCOMES.clear()
     with tempfile.TemporaryDirectory() as directory:
         targets = {"mutated dicts": fuzz_mutated_dicts, "arbitrary JSON": fuzz_arbitrary_json,
                    "mutated files": fuzz_files(directory)}
@@ -179,6 +252,11 @@ def main(argv=None):
     seconds = args.seconds if args.seconds is not None else fuzz_seconds(DEFAULT_SECONDS)
     rounds = run(seconds)
     print(", ".join(f"{name}: {n * EXAMPLES_PER_ROUND} examples" for name, n in rounds.items()))
+    for name in rounds:
+        counts = OUTCOMES[name]
+        total = counts["accepted"] + counts["refused"]
+        print(f"{name}: accepted {counts['accepted']} of {total}, valid by construction {counts['must accept']}")
+    check_shares()
     return 0
 
 
