@@ -105,6 +105,7 @@ def _clockwise_means_the_same(world):
     assert world.obstacles[0].equals(ccw.obstacles[0])
     assert world.to_dict()["obstacles"][0] == SQUARE[::-1]          # kept as given
     assert not world.is_free((50, 50)) and world.is_free((40, 50))
+    return True
 
 
 MAP_FILE_CASES = [
@@ -143,7 +144,7 @@ MAP_FILE_CASES = [
     Case("version-string", with_(version="1"), MapError, (FILE, "version '1' is not supported")),
     Case("version-true", with_(version=True), MapError, (FILE, "version True is not supported")),
     Case("version-null", with_(version=None), MapError, (FILE, "version None is not supported")),
-    Case("version-1.0", with_(version=1.0), None, accepted=lambda w: w.obstacles,
+    Case("version-1.0", with_(version=1.0), None, accepted=lambda w: w.to_dict() == square_world().to_dict(),
          notes="1.0 == 1 in JSON's number model"),
     # types
     Case("width-string", with_(width="100"), MapError, (FILE, "width '100' must be a number")),
@@ -245,7 +246,7 @@ def test_map_file(case, tmp_path):
     path = _write_case(case, tmp_path)
     if case.error is None:
         world = PolygonMap.from_file(path)
-        assert case.accepted(world) is not False
+        assert bool(case.accepted(world)) is True      # every check returns a bool (or True after its asserts)
         assert load_map(path).to_dict() == world.to_dict()
         return
     with pytest.raises(case.error) as info:
