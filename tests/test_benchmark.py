@@ -3,6 +3,7 @@
 import csv
 import json
 import math
+import os
 import sqlite3
 import subprocess
 import sys
@@ -61,7 +62,9 @@ def test_result_has_the_documented_shape(serial, tmp_path):
             assert isinstance(summary[key], (int, float)), (name, key)
         assert summary["valid_fraction"] == 1.0
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6
-    assert entry["methods"]["RRT"]["time_ratio_median"] == 1.0
+    for name in FAST_METHODS:     # each method's time over RRT's in the same trial, median over the trials
+        ratios = [run["methods"][name]["time_ms"] / run["RRT"]["time_ms"] for run in entry["runs"]]
+        assert entry["methods"][name]["time_ratio_median"] == pytest.approx(float(np.median(ratios)), rel=1e-12)
     assert "paths" not in json.dumps(data)                              # waypoints stay out of the JSON
     assert data["config"]["seed"] == 5 and data["config"]["trials"] == 3
 
@@ -165,7 +168,14 @@ def test_methods_are_checked_and_seeded_independently():
         check_methods(["nope"], names)
     with pytest.raises(ParameterError, match="always run"):
         check_methods(["RRT"], names)
-    assert method_seed(3, "PTR") == method_seed(3, "PTR") != method_seed(3, "reduceVertices")
+    # a method's seed is the same in another interpreter (another str hash seed), and differs between
+    # methods and between trials
+    seeds = {(t, name): method_seed(t, name) for t in (3, 4) for name in ("PTR", "reduceVertices")}
+    assert len(set(seeds.values())) == len(seeds)
+    code = "from ptr_ompl.bench_trials import method_seed; print(method_seed(3, 'PTR'), method_seed(4, 'PTR'))"
+    other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
+                           env={**os.environ, "PYTHONHASHSEED": "12345"})
+    assert other.stdout.split() == [str(seeds[3, "PTR"]), str(seeds[4, "PTR"])]
 
 
 @pytest.mark.parametrize("kwargs, message", [
