@@ -1,15 +1,32 @@
-"""Run the docstring examples of every ptr_ompl module (as installed) as tests."""
+"""Run the docstring examples of every ptr_ompl module (as installed) as tests.
+
+Which modules carry doctests: those whose docstrings show ``>>>`` examples. Today these are the
+pure-Python layers, ``rewiring``, ``polygon_map``, ``shortest_path``, ``homotopy`` and
+``interpolation``; the OMPL-facing, benchmark and command-line modules have none by convention (their
+behaviour needs OMPL objects or files, and the tests cover it). A module whose source shows examples
+must have every one of them collected and run: an example that doctest cannot find (a docstring lost to
+a decorator, a module in a subpackage the runner does not walk) fails here instead of silently not running.
+"""
 
 import doctest
 import importlib
 import pkgutil
+import re
+from pathlib import Path
 
 import pytest
 
 import ptr_ompl
 
-MODULES = sorted(m.name for m in pkgutil.iter_modules(ptr_ompl.__path__, "ptr_ompl.")
+MODULES = sorted(m.name for m in pkgutil.walk_packages(ptr_ompl.__path__, "ptr_ompl.")
                  if not m.name.endswith("__main__"))
+PROMPT = re.compile(r"^\s*>>> ", re.MULTILINE)        # a doctest example's first line
+DOCTEST_MODULES = {"rewiring", "polygon_map", "shortest_path", "homotopy", "interpolation"}
+
+
+def claimed_examples(module):
+    """The ``>>>`` prompt lines in a module's source: the examples it claims to have."""
+    return len(PROMPT.findall(Path(module.__file__).read_text(encoding="utf-8")))
 
 
 @pytest.mark.parametrize("name", MODULES)
@@ -17,6 +34,13 @@ def test_docstring_examples(name):
     module = importlib.import_module(name)
     result = doctest.testmod(module, optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     assert result.failed == 0, f"{result.failed} of {result.attempted} doctest examples failed in {name}"
+    claimed = claimed_examples(module)
+    assert result.attempted == claimed, f"{name} shows {claimed} examples in its source, doctest ran {result.attempted}"
+
+
+def test_the_modules_meant_to_carry_doctests_do():
+    claiming = {name.rsplit(".", 1)[1] for name in MODULES if claimed_examples(importlib.import_module(name))}
+    assert claiming >= DOCTEST_MODULES, f"no examples in {sorted(DOCTEST_MODULES - claiming)}"
 
 
 def test_installed_package_carries_its_maps():
