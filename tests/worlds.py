@@ -122,7 +122,7 @@ def blocked_world(rng, *, size=SIZE, max_clutter=6):
         points = [route[0]]
         for a, b in zip(route[:-1], route[1:]):
             a, b = np.array(a), np.array(b)
-            pieces = int(rng.integers(1, 6))
+            pieces = int(rng.integers(2, 7))
             across = np.array([-(b - a)[1], (b - a)[0]]) / math.dist(a, b)
             for k in range(1, pieces):
                 candidate = a + (b - a) * k / pieces + rng.normal(0, 4.0) * across
