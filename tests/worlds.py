@@ -68,44 +68,64 @@ def _inside(points, size, margin):
     return all(margin <= c <= size - margin for p in points for c in p)
 
 
+def _wall_across(a, b, rng, size):
+    """A wall (rectangle) straddling segment a-b and a detour around one of its ends: ``(wall, p1, p2)``, or
+    None when the wall or the detour would leave the map."""
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    u = (b - a) / math.dist(a, b)
+    n = np.array([-u[1], u[0]])
+    centre = a + rng.uniform(0.35, 0.65) * math.dist(a, b) * u
+    half = rng.uniform(1.0, 4.0)                            # half the wall's thickness
+    reach = rng.uniform(4.0, 30.0, 2)                       # how far it reaches to either side
+    wall = [centre + i * half * u + j * n for i, j in ((-1, -reach[0]), (1, -reach[0]), (1, reach[1]),
+                                                      (-1, reach[1]))]
+    margin = rng.uniform(2.0, 8.0)
+    side = int(rng.integers(2))
+    for s in (side, 1 - side):
+        lateral = (1 if s else -1) * (reach[s] + margin) * n
+        p1, p2 = centre - (half + margin) * u + lateral, centre + (half + margin) * u + lateral
+        if _inside(wall, size, 0.5) and _inside([p1, p2], size, 1.0):
+            return [tuple(map(float, v)) for v in wall], tuple(map(float, p1)), tuple(map(float, p2))
+    return None
+
+
 def blocked_world(rng, *, size=SIZE, max_clutter=6):
     """A PolygonMap whose start does not see its goal, and a valid winding path between them.
 
     Built so that something is in the way: a wall (a rectangle) straddles the
-    straight start-goal segment, the path goes around one of its ends (legs
-    start -> before the wall -> past it -> goal, each leg cut into pieces
-    shifted sideways at random while they stay free), and up to
-    ``max_clutter`` random rectangles and triangles lie off the path. Any
-    valid result of a post-processor therefore keeps more than two points.
-    Returns ``(world, points)``; deterministic in ``rng``.
+    straight start-goal segment and the path goes around one of its ends
+    (start -> before the wall -> past it -> goal); in about half the worlds a
+    second wall blocks the longest of those legs, with a detour of its own.
+    Each leg is then cut into pieces shifted sideways at random while they
+    stay free, and up to ``max_clutter`` random rectangles and triangles lie
+    off the path. Any valid result of a post-processor therefore keeps more
+    than two points. Returns ``(world, points)``; deterministic in ``rng``.
     """
     import shapely
 
     while True:
         start = rng.uniform(5, size - 5, 2)
         angle = rng.uniform(0, 2 * math.pi)
-        u = np.array([math.cos(angle), math.sin(angle)])
-        n = np.array([-u[1], u[0]])
-        goal = start + rng.uniform(45, 95) * u
+        goal = start + rng.uniform(45, 95) * np.array([math.cos(angle), math.sin(angle)])
         if not _inside([goal], size, 5):
             continue
-        centre = start + rng.uniform(0.35, 0.65) * math.dist(start, goal) * u
-        half = rng.uniform(1.0, 4.0)                            # half the wall's thickness
-        reach = rng.uniform(4.0, 30.0, 2)                       # how far it reaches to either side
-        wall = [centre + a * half * u + b * n for a, b in ((-1, -reach[0]), (1, -reach[0]), (1, reach[1]),
-                                                          (-1, reach[1]))]
-        side = int(rng.integers(2))
-        margin = rng.uniform(2.0, 8.0)
-        for s in (side, 1 - side):
-            sign = 1 if s else -1
-            lateral = sign * (reach[s] + margin) * n
-            p1, p2 = centre - (half + margin) * u + lateral, centre + (half + margin) * u + lateral
-            if _inside(wall, size, 0.5) and _inside([p1, p2], size, 1.0):
-                break
-        else:
+        first = _wall_across(start, goal, rng, size)
+        if first is None:
             continue
-        obs = [[tuple(map(float, v)) for v in wall]]
-        route = [tuple(map(float, p)) for p in (start, p1, p2, goal)]
+        wall, p1, p2 = first
+        obs = [wall]
+        route = [tuple(map(float, start)), p1, p2, tuple(map(float, goal))]
+        if rng.random() < 0.5:
+            k = max(range(3), key=lambda i: math.dist(route[i], route[i + 1]))
+            second = _wall_across(route[k], route[k + 1], rng, size)
+            if second is not None:
+                wall2, q1, q2 = second
+                longer = route[:k + 1] + [q1, q2] + route[k + 1:]
+                others = [shapely.LineString(route[i:i + 2]) for i in range(3) if i != k]
+                if (not shapely.Polygon(wall2).intersects(shapely.union_all(others + [shapely.Polygon(wall)]))
+                        and not shapely.LineString(longer).intersects(shapely.Polygon(wall))):
+                    obs.append(wall2)
+                    route = longer
         corridor = shapely.LineString(route).buffer(1.0)
         for _ in range(int(rng.integers(0, max_clutter + 1))):
             if rng.random() < 0.5:
