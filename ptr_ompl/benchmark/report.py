@@ -22,6 +22,7 @@ __all__ = [
     "map_targets",
     "versus_ptr",
     "write_csv",
+    "summarize_budget",
 ]
 
 # Tables 2-5 of the paper (means over 100 trials): length in px, planning time in ms.
@@ -41,7 +42,11 @@ TARGET_LENGTH_SHARE = 0.95           # PTR's mean length / RRT's mean length
 _HOMOTOPIC_TOLERANCE = 1e-9
 
 _CSV_FIELDS = ("map", "trial", "seed", "method", "solved", "length", "time_ms", "states", "checks",
-               "valid", "time_ratio", "length_pct_rrt", "length_pct_optimal", "homotopic_gap_pct", "error")
+               "valid", "time_ratio", "length_pct_rrt", "length_pct_optimal", "homotopic_gap_pct", "error",
+               "motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "skipped")
+
+
+_NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x")
 
 
 def _mean(values):
@@ -57,13 +62,25 @@ def _std(values):
     return float(np.std(values, ddof=1)) if len(values) > 1 else (0.0 if len(values) else math.nan)
 
 
+def _numbers(records, ok, key):
+    """``records[k][key]`` for k in ``ok`` as floats; None (not counted) and a missing key become NaN."""
+    values = [records[k].get(key) for k in ok]
+    return np.array([math.nan if v is None else float(v) for v in values], dtype=float)
+
+
+def _flag_mean(records, ok, key):
+    """The share of True among the records that have ``key`` set (NaN when none has)."""
+    values = [records[k][key] for k in ok if records[k].get(key) is not None]
+    return _mean(np.array(values, dtype=float))
+
+
 def _summary(records, rrt_records, raw_states, homotopic, optimal):
     """Statistics of one method over the trials where it produced a path."""
-    ok = [k for k, r in enumerate(records) if r is not None and "error" not in r]
+    ok = [k for k, r in enumerate(records) if r is not None and "error" not in r and "skipped" not in r]
     length = np.array([records[k]["length"] for k in ok], dtype=float)
     time_ms = np.array([records[k]["time_ms"] for k in ok], dtype=float)
     rrt_time = np.array([rrt_records[k]["time_ms"] for k in ok], dtype=float)
-    checks = np.array([records[k]["checks"] for k in ok], dtype=float)
+    checks = _numbers(records, ok, "checks")
     waypoints = np.array([raw_states[k] for k in ok], dtype=float)
     taut = np.array([homotopic[k] for k in ok], dtype=float)
     with np.errstate(divide="ignore", invalid="ignore"):
@@ -83,6 +100,13 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "checks_mean": _mean(checks),
         "checks_per_waypoint_mean": _mean(checks / waypoints),
         "valid_fraction": _mean(np.array([records[k]["valid"] for k in ok], dtype=float)),
+        "motion_checks_mean": _mean(checks),
+        "validity_calls_mean": _mean(_numbers(records, ok, "validity_calls")),
+        "validity_calls_median": _median(_numbers(records, ok, "validity_calls")),
+        "valid_own_fraction": _flag_mean(records, ok, "valid_own"),
+        "valid_exact_fraction": _flag_mean(records, ok, "valid_exact"),
+        "collides_10x_fraction": _flag_mean(records, ok, "collides_10x"),
+        "skipped": sum(1 for r in records if r is not None and "skipped" in r),
         "homotopic_gap_pct_mean": _mean(gap),
         "below_homotopic_fraction": _mean((length < taut * (1.0 - _HOMOTOPIC_TOLERANCE)).astype(float)),
     }
@@ -94,7 +118,34 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
     errors = [r["error"] for r in records if r is not None and "error" in r]
     if errors:
         summary["first_error"] = errors[0]
+    skips = [r["skipped"] for r in records if r is not None and "skipped" in r]
+    if skips:
+        summary["skip_reason"] = skips[0]
     return summary
+
+
+def summarize_budget(runs):
+    """``{method: {budget: {"length_mean", "validity_calls_mean", "motion_checks_mean", "valid_exact_fraction",
+    "trials"}}}`` from the ``budget`` records of solved trials."""
+    table = {}
+    for run in runs:
+        for method, sweep in (run.get("budget") or {}).items():
+            for budget, record in sweep.items():
+                table.setdefault(method, {}).setdefault(budget, []).append(record)
+    out = {}
+    for method, sweeps in table.items():
+        out[method] = {}
+        for budget, records in sweeps.items():
+            ok = [k for k, r in enumerate(records) if "error" not in r and "skipped" not in r]
+            out[method][budget] = {
+                "trials": len(ok),
+                "length_mean": _mean(_numbers(records, ok, "length")),
+                "time_ms_median": _median(_numbers(records, ok, "time_ms")),
+                "motion_checks_mean": _mean(_numbers(records, ok, "motion_checks")),
+                "validity_calls_mean": _mean(_numbers(records, ok, "validity_calls")),
+                "valid_exact_fraction": _flag_mean(records, ok, "valid_exact"),
+            }
+    return out
 
 
 def summarize_map(runs, methods, optimal_length):
@@ -194,19 +245,30 @@ def versus_ptr(summary, ptr):
 
 
 def _fmt(value, spec):
-    return format(value, spec) if isinstance(value, (int, float)) and math.isfinite(value) else "-"
+    """``value`` formatted by ``spec``; "-" (padded to the spec's width) for None, NaN and infinities."""
+    if isinstance(value, (int, float)) and math.isfinite(value):
+        return format(value, spec)
+    width = spec.lstrip("+-").split(".")[0]
+    return "-".rjust(int(width) if width.isdigit() else 1)
 
 
-def _extended_table(entry):
+def _percent(value):
+    return _fmt(100 * value, '5.0f') + "%" if isinstance(value, float) and math.isfinite(value) else "    -"
+
+
+def _extended_table(entry, planner="RRT"):
     header = (f"{'method':28s}{'length':>9s}{'sd':>7s}{'%RRT':>7s}{'%opt':>7s}{'taut gap':>9s}{'<taut':>6s}"
               f"{'ms med':>9s}{'ms mean':>9s}{'xRRT':>8s}{'states':>8s}{'checks':>10s}{'chk/wp':>8s}"
-              f"{'valid':>7s}  vs PTR")
+              f"{'valid':>7s}{'calls':>10s}{'own':>7s}{'10x':>6s}  vs PTR")
     rows = [header, "-" * len(header)]
     ptr = entry["methods"].get("PTR")
     for name, s in entry["methods"].items():
-        label = "RRT (planning)" if name == "RRT" else name
+        label = f"{planner} (planning)" if name == "RRT" else name
         if not s["trials"]:
-            rows.append(f"{label:28s}  no result ({s['errors']} errors: {s.get('first_error', '')})")
+            if s.get("skipped"):
+                rows.append(f"{label:28s}  not run: {s.get('skip_reason', '')}")
+            else:
+                rows.append(f"{label:28s}  no result ({s['errors']} errors: {s.get('first_error', '')})")
             continue
         rows.append(
             f"{label:28s}{_fmt(s['length_mean'], '9.1f')}{_fmt(s['length_std'], '7.1f')}"
@@ -215,14 +277,32 @@ def _extended_table(entry):
             f"{_fmt(s['time_ms_median'], '9.2f')}{_fmt(s['time_ms_mean'], '9.2f')}"
             f"{_fmt(s['time_ratio_median'], '8.3f')}{_fmt(s['states_mean'], '8.1f')}"
             f"{_fmt(s['checks_mean'], '10.1f')}{_fmt(s['checks_per_waypoint_mean'], '8.2f')}"
-            f"{_fmt(100 * s['valid_fraction'], '6.0f')}%  {'' if name == 'RRT' else versus_ptr(s, ptr)}"
+            f"{_fmt(100 * s['valid_fraction'], '6.0f')}%{_fmt(s.get('validity_calls_mean', math.nan), '10.1f')}"
+            f" {_percent(s.get('valid_own_fraction', math.nan))}{_percent(s.get('collides_10x_fraction', math.nan))}"
+            f"  {'' if name == 'RRT' else versus_ptr(s, ptr)}"
         )
         if s["errors"]:
             rows.append(f"{'':28s}  {s['errors']} trial(s) raised: {s.get('first_error', '')}")
     return rows
 
 
-def format_map_tables(name, entry):
+def _budget_table(entry):
+    budget = entry.get("budget")
+    if budget is None:
+        return []
+    if not budget:
+        return ["budget sweep: no selected post-processor takes max_checks yet; nothing to sweep"]
+    rows = [f"{'budget (max_checks)':28s}{'budget':>8s}{'length':>9s}{'ms med':>9s}{'checks':>10s}{'calls':>10s}"
+            f"{'valid':>7s}"]
+    for method, sweep in budget.items():
+        for key, s in sweep.items():
+            rows.append(f"{method:28s}{key:>8s}{_fmt(s['length_mean'], '9.1f')}{_fmt(s['time_ms_median'], '9.2f')}"
+                        f"{_fmt(s['motion_checks_mean'], '10.1f')}{_fmt(s['validity_calls_mean'], '10.1f')}"
+                        f"{_fmt(100 * s['valid_exact_fraction'], '6.0f')}%")
+    return rows
+
+
+def format_map_tables(name, entry, planner="RRT"):
     """The paper's table, the extended table and the targets line of one map, as text."""
     failures = entry["failures"]
     head = (f"== {name}: {entry['trials']} trials, {failures} failure(s)"
@@ -231,7 +311,10 @@ def format_map_tables(name, entry):
             f"{_fmt(entry['homotopic_length_mean'], '.1f')} px ==")
     rows = [head, ""]
     rows += _paper_table(name, entry)
-    rows += ["", *_extended_table(entry), "", _targets_line(name, entry)]
+    rows += ["", *_extended_table(entry, planner), "", _targets_line(name, entry)]
+    budget = _budget_table(entry)
+    if budget:
+        rows += ["", *budget]
     return "\n".join(rows)
 
 
@@ -241,18 +324,29 @@ _LEGEND = (
     "<taut: trials shorter than the taut string (the method left the raw path's homotopy class); "
     "ms: the method's own time (RRT: planning time); xRRT: median over trials of time / that trial's "
     "planning time; checks: motion checks spent (ptr_ompl's post-processors: including validating "
-    "the input path); chk/wp: checks per raw-path waypoint; valid: exact check of the result."
+    "the input path; '-': not countable, OMPL's DiscreteMotionValidator keeps its count); chk/wp: checks "
+    "per raw-path waypoint; valid: exact check of the result (with --robot: the footprint re-checked at "
+    "resolution / 100); calls: state-validity calls, counted inside the checker; own: valid under the "
+    "run's own checker; 10x: results that collide at resolution / 10 (--checker discrete)."
 )
 
 
 def format_tables(result):
     """Every map's tables and targets line, and a legend, as one text block."""
     config = result["config"]
-    blocks = [f"RRT (range = map step, default goal bias) + post-processors; {config['trials']} trials per map, "
+    planner = config.get("planner_name", "RRT")
+    head = ("RRT (range = map step, default goal bias)" if planner == "RRT" else
+            f"{planner} (range = map step where it has one, first exact solution)")
+    checker = config.get("checker", "exact")
+    where = {"exact": "exact checkers", "si": "exact checkers behind si.checkMotion (no fast path)",
+             "discrete": f"OMPL's discrete motion validator at resolution {config.get('resolution')}"}[checker]
+    if config.get("robot"):
+        where = f"SE(2), a {config['robot'][0]:g} x {config['robot'][1]:g} box, " + where
+    blocks = [f"{head} + post-processors; {config['trials']} trials per map, "
               f"seed {config['seed']} (trial k: seed + k); rope delta {config['rope_delta']}; "
-              f"simplify budget {config['simplify_time']:g} s"]
+              f"simplify budget {config['simplify_time']:g} s; {where}"]
     for name, entry in result["maps"].items():
-        blocks.append(format_map_tables(name, entry))
+        blocks.append(format_map_tables(name, entry, planner))
     blocks.append(_LEGEND)
     return "\n\n".join(blocks)
 
@@ -265,7 +359,7 @@ def _csv_rows(result):
             records = [("RRT", rrt)] + list(run["methods"].items())
             for method, record in records:
                 row = {"map": name, "trial": run["trial"], "seed": run["seed"], "method": method,
-                       "solved": run["solved"], "error": record.get("error", "")}
+                       "solved": run["solved"], "error": record.get("error", ""), "skipped": record.get("skipped", "")}
                 if "length" in record and run["solved"]:
                     length = record["length"]
                     row.update(
@@ -276,8 +370,12 @@ def _csv_rows(result):
                         length_pct_optimal=100.0 * length / optimal,
                         homotopic_gap_pct=100.0 * (length / run["homotopic_length"] - 1.0),
                     )
+                    row.update({key: record.get(key) for key in _NEW_FIELDS})
+                    row = {k: ("" if v is None else v) for k, v in row.items()}
                 elif method == "RRT":
-                    row.update(time_ms=rrt["time_ms"], checks=rrt["checks"])
+                    row.update(time_ms=rrt["time_ms"], checks=rrt["checks"], motion_checks=rrt.get("motion_checks"),
+                               validity_calls=rrt.get("validity_calls"))
+                    row = {k: ("" if v is None else v) for k, v in row.items()}
                 yield row
 
 

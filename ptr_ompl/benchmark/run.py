@@ -32,8 +32,9 @@ import sys
 import time
 from pathlib import Path
 
-from .report import format_tables, summarize_map, write_csv
-from .trials import OMPL_METHODS, TrialTask, available_methods, check_methods, run_tasks
+from .report import format_tables, summarize_budget, summarize_map, write_csv
+from .setups import CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot
+from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
 from ..errors import ParameterError
 
 __all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json"]
@@ -56,6 +57,8 @@ DEFAULT_ROPE_DELTA_PER_STEP = 0.5
 # round (atLeastOnce), so this measures one round of simplify; with >= ~5 ms it converges
 # like simplifyMax on these maps.
 DEFAULT_SIMPLIFY_TIME = 0.001
+# --budget's max_checks values (None: unlimited): from a few checks per raw waypoint to convergence.
+DEFAULT_BUDGETS = (500, 1000, 2000, 5000, None)
 
 
 def _count(value, what, minimum):
@@ -135,7 +138,8 @@ def _optimal_length(world):
 
 def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, methods=None, jobs=DEFAULT_JOBS,
                   executor=None, progress=False, time_limit=DEFAULT_TIME_LIMIT, rope_delta=None,
-                  simplify_time=DEFAULT_SIMPLIFY_TIME, keep_paths=False, dask=None):
+                  simplify_time=DEFAULT_SIMPLIFY_TIME, keep_paths=False, dask=None, checker=None, resolution=None,
+                  robot=None, planner=None, budget=None):
     """Run the benchmark; a JSON-ready dict ``{"config": ..., "maps": {name: ...}}``.
 
     Parameters
@@ -167,6 +171,18 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         Keep every trial's waypoints in ``maps[name]["runs"][k]["paths"]`` (for figures).
     dask : str or None, keyword-only
         Address of a Dask scheduler to run the trials on (needs ``distributed``).
+    checker : {"exact", "si", "discrete"} or None, keyword-only
+        The checkers every trial plans and post-processes with (default ``exact``; see
+        :mod:`ptr_ompl.benchmark.setups`); a ``robot`` implies ``discrete``.
+    resolution : float or None, keyword-only
+        OMPL's validity-checking resolution for ``discrete`` (default 0.01, OMPL's own).
+    robot : (float, float) or None, keyword-only
+        Plan in SE(2) for a ``W x H`` box (footprint checked exactly, motions discretely).
+    planner : str or None, keyword-only
+        An ``ompl.geometric`` planner name (default ``RRT``); range = the map's step where it has one.
+    budget : sequence of int (or None: unlimited), True, or None, keyword-only
+        The ``max_checks`` values to sweep for the post-processors that take it
+        (True: :data:`DEFAULT_BUDGETS`); None: no sweep.
 
     Returns
     -------
@@ -185,6 +201,11 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     time_limit = _seconds(time_limit, "time_limit")
     simplify_time = _seconds(simplify_time, "simplify_time", allow_zero=True)
     chosen = check_methods(methods, available_methods())
+    robot = check_robot(robot)
+    checker = check_checker(checker, robot)
+    resolution = check_resolution(resolution)
+    planner = check_planner(planner)
+    budgets = _budgets(budget)
     worlds = _load_worlds(maps)
     deltas = {name: _rope_delta(world, rope_delta) for name, world in worlds}
     tasks = []
@@ -192,7 +213,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         data = world.to_dict()
         key = hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()
         tasks += [TrialTask(name, data, key, k, seed + k, chosen, time_limit, deltas[name], simplify_time,
-                            keep_paths) for k in range(trials)]
+                            keep_paths, checker, resolution, robot, planner, budgets) for k in range(trials)]
     optimal = {name: _optimal_length(world) for name, world in worlds}
     owned_shutdown = None
     if executor is None:
@@ -206,13 +227,42 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     wall = time.perf_counter() - started
     result = {"config": _config(worlds, trials, seed, chosen, jobs, executor, time_limit, deltas,
                                 rope_delta, simplify_time, wall), "maps": {}}
+    result["config"].update(_setup_config(checker, resolution, robot, planner, budgets, chosen))
     for name, world in worlds:
         map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
         entry = summarize_map(map_runs, chosen, optimal[name])
         entry["map"] = world.to_dict()
         entry["runs"] = map_runs
+        if budgets:
+            entry["budget"] = summarize_budget(map_runs)
         result["maps"][name] = entry
     return result
+
+
+def _budgets(budget):
+    """The sweep's max_checks values as a tuple (None = unlimited), empty for no sweep."""
+    if budget is None or budget is False:
+        return ()
+    if budget is True:
+        return DEFAULT_BUDGETS
+    values = [None if value is None else _count(value, "budget", 1) for value in budget]
+    return tuple(sorted({v for v in values if v is not None})) + ((None,) if None in values or not values else ())
+
+
+def _setup_config(checker, resolution, robot, planner, budgets, methods):
+    config = {
+        "checker": checker,
+        "resolution": resolution if checker == "discrete" else None,
+        "robot": list(robot) if robot is not None else None,
+        "planner": (f"ompl.geometric.{planner}, range = map step where it has one, until its first exact "
+                    "solution or the time limit"),
+        "planner_name": planner,
+        "state_space": "SE(2), a W x H box footprint" if robot is not None else "R^2",
+    }
+    if budgets:
+        config["budgets"] = ["none" if b is None else b for b in budgets]
+        config["budget_methods"] = budget_methods(methods)
+    return config
 
 
 def _package_version(name):
@@ -290,6 +340,19 @@ def add_arguments(parser):
                         help="ropeShortcutPath delta in map units (default: half the map's step)")
     parser.add_argument("--simplify-time", type=float, default=DEFAULT_SIMPLIFY_TIME,
                         help="simplify(path, maxTime) budget in s (default 0.001)")
+    parser.add_argument("--checker", choices=CHECKERS, default=None,
+                        help="exact (default): polygon checkers and the post-processors' fast path; si: the exact "
+                        "tests behind si.checkMotion; discrete: OMPL's DiscreteMotionValidator at --resolution")
+    parser.add_argument("--resolution", type=float, default=None,
+                        help=f"validity-checking resolution of --checker discrete (default {DEFAULT_RESOLUTION:g}, "
+                        "OMPL's)")
+    parser.add_argument("--robot", nargs=2, type=float, metavar=("W", "H"), default=None,
+                        help="plan in SE(2) for a W x H box (footprint exact, motions by OMPL's discrete validator)")
+    parser.add_argument("--planner", metavar="NAME", default=None,
+                        help="an ompl.geometric planner (default RRT; RRTConnect, PRM, KPIECE1, BITstar, ...)")
+    parser.add_argument("--budget", nargs="*", type=int, metavar="MAX_CHECKS", default=None,
+                        help="sweep max_checks of the post-processors that take it (no values: "
+                        + ", ".join("unlimited" if b is None else str(b) for b in DEFAULT_BUDGETS) + ")")
     parser.add_argument("--json", metavar="FILE", default=None, help="write the results as JSON")
     parser.add_argument("--csv", metavar="FILE", default=None, help="write one row per map, trial and method")
     parser.add_argument("--ompl-log", metavar="FILE", default=None,
@@ -355,7 +418,8 @@ def run_from_args(args):
     result = run_benchmark(args.maps, trials=args.trials, seed=args.seed, methods=args.methods, jobs=args.jobs,
                            progress=True, time_limit=args.time_limit, rope_delta=args.rope_delta,
                            simplify_time=args.simplify_time, keep_paths=args.figures is not None,
-                           dask=args.dask)
+                           dask=args.dask, checker=args.checker, resolution=args.resolution, robot=args.robot,
+                           planner=args.planner, budget=_cli_budget(args.budget))
     print(format_tables(result))
     try:
         written = _write_outputs(result, args)
@@ -365,6 +429,13 @@ def run_from_args(args):
         print(f"wrote {path}")
     print(f"wall time {time.perf_counter() - started:.1f} s")
     return 0
+
+
+def _cli_budget(values):
+    """``--budget`` alone sweeps the defaults; ``--budget 100 300`` those values and unlimited."""
+    if values is None:
+        return None
+    return True if not values else [*values, None]
 
 
 def _command_line():

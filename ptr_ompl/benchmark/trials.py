@@ -29,12 +29,17 @@ import zlib
 from concurrent.futures import as_completed
 from dataclasses import dataclass
 
+from ompl import base as ob
+from ompl import geometric as og
+
+from ..adapters import seed_ompl
 from ..errors import ParameterError
 
 __all__ = [
     "OMPL_METHODS",
     "TrialTask",
     "available_methods",
+    "budget_methods",
     "method_seed",
     "run_trial",
     "run_tasks",
@@ -86,7 +91,10 @@ class TrialTask:
 
     ``rope_delta`` is ``ropeShortcutPath``'s ``delta`` in map units;
     ``simplify_time`` the budget in seconds given to ``simplify(path, maxTime)``;
-    ``keep_paths`` returns the waypoints of the raw path and of every result.
+    ``keep_paths`` returns the waypoints of the raw path and of every result;
+    ``checker``, ``resolution``, ``robot`` and ``planner`` choose the set-up
+    (:mod:`ptr_ompl.benchmark.setups`); ``budgets`` the ``max_checks`` values of
+    the budget sweep (None: unlimited; empty: no sweep).
     """
 
     map_name: str
@@ -99,6 +107,11 @@ class TrialTask:
     rope_delta: float
     simplify_time: float
     keep_paths: bool = False
+    checker: str = "exact"
+    resolution: float = 0.01
+    robot: tuple = None
+    planner: str = "RRT"
+    budgets: tuple = ()
 
 
 def _world(task):
@@ -121,44 +134,66 @@ def _ompl_call(name, task):
     return lambda ps, path: getattr(ps, name)(path)
 
 
-def _measure(world, si, validator, raw, name, task, registry, trial_seed):
-    """Run post-processor ``name`` on a copy of ``raw``; its record (and its waypoints)."""
-    from ompl import geometric as og
-
-    from ..adapters import path_to_array, seed_ompl
-
-    seed_ompl(method_seed(trial_seed, name))
-    path = og.PathGeometric(raw)            # the copy constructor clones every state
-    stats = None
+def _run_method(setup, path, name, task, registry, options=None):
+    """Run post-processor ``name`` on ``path`` in place; ``(seconds, stats or None)``."""
     if name in OMPL_METHODS:
-        simplifier = og.PathSimplifier(si)
+        simplifier = og.PathSimplifier(setup.si)
         call = _ompl_call(name, task)
-        before = validator.checks
         start = time.perf_counter()
         call(simplifier, path)
-        elapsed = time.perf_counter() - start
-        checks = validator.checks - before
+        return time.perf_counter() - start, None
+    processor = registry[name](setup.si, **(options or {}))
+    start = time.perf_counter()
+    processor.rewire(path)
+    return time.perf_counter() - start, processor.last_stats
+
+
+def _measure(setup, raw, name, task, registry, trial_seed, options=None):
+    """Run post-processor ``name`` on a copy of ``raw``; its record (and its waypoints)."""
+    skip = _skip_reason(setup, name, registry)
+    if skip:
+        return {"skipped": skip}, None
+    seed_ompl(method_seed(trial_seed, name))
+    path = og.PathGeometric(raw)            # the copy constructor clones every state
+    calls_before, checks_before = setup.counts()
+    elapsed, stats = _run_method(setup, path, name, task, registry, options)
+    calls_after, checks_after = setup.counts()
+    if checks_before is not None:
+        checks = checks_after - checks_before
+        if stats is not None:
+            # On a polygon map ptr_ompl's post-processors test segments in vectorized
+            # batches, past the validator: their own counters hold those tests.
+            checks += stats.checks + stats.input_checks if setup.mode == "exact" else 0
     else:
-        processor = registry[name](si)
-        before = validator.checks
-        start = time.perf_counter()
-        processor.rewire(path)
-        elapsed = time.perf_counter() - start
-        stats = processor.last_stats
-        # On a polygon map ptr_ompl's post-processors test segments in vectorized
-        # batches, past the validator: their own counters hold those tests.
-        checks = validator.checks - before + stats.checks + stats.input_checks
-    xy = path_to_array(path)
+        # OMPL's discrete validator keeps its count; ptr_ompl's post-processors count their own calls
+        checks = stats.checks + stats.input_checks if stats is not None else None
+    rows = setup.to_array(path)
+    exact = setup.valid_exact(rows)
     record = {
         "length": float(path.length()),
         "time_ms": 1000.0 * elapsed,
         "states": int(path.getStateCount()),
-        "checks": int(checks),
-        "valid": bool(world.path_free(xy)),
+        "checks": checks,
+        "motion_checks": checks,
+        "validity_calls": int(calls_after - calls_before),
+        "valid": exact,
+        "valid_own": setup.valid_own(path),
+        "valid_exact": exact,
+        "collides_10x": setup.collides_10x(rows),
     }
     if stats is not None:
         record["input_checks"] = int(stats.input_checks)
-    return record, xy
+    return record, rows[:, :2]
+
+
+def _skip_reason(setup, name, registry):
+    """Why ``name`` cannot run on this setup ('' when it can): HomotopicShortestPath needs a polygon map."""
+    if name in OMPL_METHODS or setup.mode == "exact":
+        return ""
+    cls = registry[name]
+    if getattr(cls, "needs_polygon_map", False) or name == "HomotopicShortestPath":
+        return f"{name} needs a polygon map (si from PolygonMap.simple_setup): not run with --checker {setup.mode}"
+    return ""
 
 
 def run_trial(task):
@@ -173,28 +208,32 @@ def run_trial(task):
         return _run_trial(task)
 
 
+def _taut_string_length(world, xy):
+    from ..algorithms import homotopic_shortest_path_length
+
+    try:
+        return float(homotopic_shortest_path_length(world, xy))
+    except Exception:  # noqa: BLE001 - a robot's centre path may clip a corner its footprint check sampled past
+        return math.nan
+
+
 def _run_trial(task):
-    from ompl import base as ob
-    from ompl import geometric as og
     from ompl import util as ou
 
-    from ..algorithms import homotopic_shortest_path_length
-    from ..adapters import path_to_array, seed_ompl
+    from .setups import make_planner, make_setup, solve
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     registry = _ptr_ompl_post_processors()
     world = _world(task)
     seed_ompl(task.seed)
-    ss = world.simple_setup()
-    si = ss.getSpaceInformation()
-    validator = si.getMotionValidator()
-    planner = og.RRT(si)
-    planner.setRange(world.step)
+    setup = make_setup(world, task.checker, task.resolution, task.robot)
+    ss, si = setup.ss, setup.si
+    planner = make_planner(task.planner, si, world.step)
     ss.setPlanner(planner)
     ss.setup()
-    before = validator.checks
-    status = ss.solve(task.time_limit)
-    rrt_checks = validator.checks - before
+    calls_before, checks_before = setup.counts()
+    status = solve(ss, task.time_limit)
+    calls_after, checks_after = setup.counts()
     graph = ob.PlannerData(si)
     planner.getPlannerData(graph)
     result = {
@@ -207,34 +246,99 @@ def _run_trial(task):
         "methods": {},
     }
     raw = ss.getSolutionPath() if ss.haveSolutionPath() else None
-    raw_xy = path_to_array(raw) if raw is not None else None
+    raw_rows = setup.to_array(raw) if raw is not None else None
+    raw_xy = raw_rows[:, :2].copy() if raw is not None else None
+    exact = bool(raw is not None and setup.valid_exact(raw_rows))
+    checks = checks_after - checks_before if checks_before is not None else None
     result["RRT"] = {
         "length": float(raw.length()) if raw is not None else math.nan,
         "time_ms": 1000.0 * float(ss.getLastPlanComputationTime()),
         "states": int(raw.getStateCount()) if raw is not None else 0,
-        "checks": int(rrt_checks),
-        "valid": bool(raw_xy is not None and world.path_free(raw_xy)),
+        "checks": checks,
+        "motion_checks": checks,
+        "validity_calls": int(calls_after - calls_before),
+        "valid": exact,
+        "valid_own": bool(raw is not None and setup.valid_own(raw)),
+        "valid_exact": exact,
+        "collides_10x": setup.collides_10x(raw_rows) if raw is not None else None,
     }
     # A fingerprint of the raw path's exact coordinates: two runs of the benchmark made the
     # same paths iff their fingerprints agree (the JSON keeps no waypoints).
-    result["raw_path_sha1"] = hashlib.sha1(raw_xy.tobytes()).hexdigest() if raw_xy is not None else None
+    result["raw_path_sha1"] = hashlib.sha1(raw_rows.tobytes()).hexdigest() if raw is not None else None
     paths = {"RRT": raw_xy.tolist() if raw_xy is not None else None}
     if not result["solved"]:
         result["homotopic_length"] = math.nan
         if task.keep_paths:
             result["paths"] = paths
         return result
-    result["homotopic_length"] = float(homotopic_shortest_path_length(world, raw_xy))
+    result["homotopic_length"] = _taut_string_length(world, raw_xy)
     for name in task.methods:
         try:
-            record, xy = _measure(world, si, validator, raw, name, task, registry, task.seed)
+            record, xy = _measure(setup, raw, name, task, registry, task.seed)
         except Exception as exc:  # noqa: BLE001 - one broken method must not stop a sweep; it is reported
             record, xy = {"error": f"{type(exc).__name__}: {exc}"}, None
         result["methods"][name] = record
         paths[name] = xy.tolist() if xy is not None else None
+    if task.budgets:
+        result["budget"] = _budget_sweep(setup, raw, task, registry)
     if task.keep_paths:
         result["paths"] = paths
     return result
+
+
+def budget_methods(methods, registry=None):
+    """The methods among ``methods`` whose class accepts a ``max_checks`` keyword (``__init__`` or ``rewire``)."""
+    import inspect
+
+    registry = _ptr_ompl_post_processors() if registry is None else registry
+    found = []
+    for name in methods:
+        cls = registry.get(name)
+        if cls is None:
+            continue
+        for function in (cls.__init__, cls.rewire):
+            try:
+                if "max_checks" in inspect.signature(function).parameters:
+                    found.append(name)
+                    break
+            except (TypeError, ValueError):
+                continue
+    return found
+
+
+def _budget_sweep(setup, raw, task, registry):
+    """``{method: {budget: record}}`` for every method taking ``max_checks`` (budget "none": unlimited)."""
+    import inspect
+
+    sweep = {}
+    for name in budget_methods(task.methods, registry):
+        in_init = "max_checks" in inspect.signature(registry[name].__init__).parameters
+        sweep[name] = {}
+        for budget in task.budgets:
+            key = "none" if budget is None else str(budget)
+            try:
+                if in_init:
+                    record, _ = _measure(setup, raw, name, task, registry, task.seed, {"max_checks": budget})
+                else:
+                    record, _ = _measure(setup, raw, name, task, _RewireWith(registry, name, budget), task.seed)
+            except Exception as exc:  # noqa: BLE001 - reported like a method's error
+                record = {"error": f"{type(exc).__name__}: {exc}"}
+            sweep[name][key] = record
+    return sweep
+
+
+class _RewireWith(dict):
+    """A registry whose ``name`` passes ``max_checks`` to ``rewire`` instead of ``__init__``."""
+
+    def __init__(self, registry, name, budget):
+        super().__init__(registry)
+        cls = registry[name]
+
+        class Budgeted(cls):
+            def rewire(self, path):
+                return super().rewire(path, max_checks=budget)
+
+        self[name] = Budgeted
 
 
 def run_tasks(tasks, *, executor=None, progress=False):
