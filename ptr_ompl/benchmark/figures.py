@@ -1,4 +1,6 @@
-"""Benchmark figures: the paper's Figures 5-8 (one trial's RRT and PTR paths) and a length/time scatter.
+"""Benchmark figures: the paper's Figures 5-8 (one trial's RRT and PTR paths), length against time, against
+validity calls and against the check budget. Methods are told apart by colour and marker and named in a
+legend beside the axes: labels written at the points overlapped on every map.
 
 matplotlib (Agg, no pyplot state) is imported inside the functions, as in
 :mod:`ptr_ompl.plotting`.
@@ -8,10 +10,10 @@ from __future__ import annotations
 
 from pathlib import Path
 
-__all__ = ["write_figures", "save_paths_figure", "save_scatter_figure"]
+__all__ = ["write_figures", "save_paths_figure", "save_scatter_figure", "save_calls_figure", "save_budget_figure"]
 
 _PANEL_SIZE = (5.0, 5.0)
-_SCATTER_SIZE = (7.0, 5.0)
+_SCATTER_SIZE = (9.0, 5.0)       # wide: the legend sits beside the axes
 _DPI = 120
 _RAW_STYLE = {"color": "#d62728", "linewidth": 1.2}
 _PTR_STYLE = {"color": "#1f77b4", "linewidth": 2.0}
@@ -52,38 +54,122 @@ def save_paths_figure(world, run, filename, *, name):
     return Path(filename)
 
 
-def save_scatter_figure(entry, filename, *, name):
-    """Every method's mean length against its median time (log scale), RRT's planning time included."""
-    from matplotlib.figure import Figure
+_MARKERS = ("s", "*", "o", "v", "^", "<", ">", "D", "P", "X", "h", "p", "d", "8", "H")
 
-    figure = Figure(figsize=_SCATTER_SIZE)
-    ax = figure.add_subplot()
-    for method, summary in entry["methods"].items():
-        if not summary["trials"]:
-            continue
-        x, y = max(summary["time_ms_median"], 1e-3), summary["length_mean"]
-        marker = "s" if method == "RRT" else ("*" if method == "PTR" else "o")
-        ax.scatter([x], [y], marker=marker, s=120 if method == "PTR" else 50, zorder=3)
-        ax.annotate("RRT (planning)" if method == "RRT" else method, (x, y), textcoords="offset points",
-                    xytext=(5, 4), fontsize=8)
-    ax.axhline(entry["optimal_length"], color="k", linestyle="--", linewidth=0.8, label="exact optimum")
-    ax.axhline(entry["homotopic_length_mean"], color="grey", linestyle=":", linewidth=0.8,
-               label="mean taut string of the raw paths")
-    ax.set_xscale("log")
-    ax.set_xlabel("median time per path (ms, log scale; RRT: planning time)")
-    ax.set_ylabel("mean path length (px)")
-    ax.set_title(f"{name}: {entry['trials'] - entry['failures']} solved trials")
-    ax.legend(loc="best", fontsize=8)
+
+def _styles(methods):
+    """A colour and marker per method, the same in every figure of a run (tab20: up to 20 methods)."""
+    from matplotlib import colormaps
+
+    colours = colormaps["tab20"].colors
+    return {m: {"color": colours[k % len(colours)], "marker": _MARKERS[k % len(_MARKERS)]}
+            for k, m in enumerate(methods)}
+
+
+def _method_label(method, planner):
+    return f"{planner} (planning)" if method == "RRT" else method
+
+
+def _scatter_by_method(ax, points, planner):
+    """One marker per method, named in a legend beside the axes (text labels at the points overlap)."""
+    styles = _styles(list(points))
+    for method, (x, y) in points.items():
+        style = styles[method]
+        ax.scatter([x], [y], s=140 if method == "PTR" else 60, zorder=3, edgecolors="k", linewidths=0.5,
+                   label=_method_label(method, planner), **style)
+
+
+def _finish(figure, ax, filename):
+    handles, labels = ax.get_legend_handles_labels()
+    ax.legend(handles, labels, loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize=8, framealpha=0.9,
+              borderaxespad=0.0)
     ax.grid(True, which="both", linewidth=0.3)
     figure.tight_layout()
     figure.savefig(filename, dpi=_DPI)
     return Path(filename)
 
 
+def _reference_lines(ax, entry):
+    ax.axhline(entry["optimal_length"], color="k", linestyle="--", linewidth=0.8, label="exact optimum")
+    taut = entry["homotopic_length_mean"]
+    if taut == taut:
+        ax.axhline(taut, color="grey", linestyle=":", linewidth=0.8, label="mean taut string of the raw paths")
+
+
+def save_scatter_figure(entry, filename, *, name, planner="RRT"):
+    """Every method's mean length against its median time (log scale), the planner's time included."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=_SCATTER_SIZE)
+    ax = figure.add_subplot()
+    points = {m: (max(s["time_ms_median"], 1e-3), s["length_mean"]) for m, s in entry["methods"].items()
+              if s["trials"]}
+    _scatter_by_method(ax, points, planner)
+    _reference_lines(ax, entry)
+    ax.set_xscale("log")
+    ax.set_xlabel(f"median time per path (ms, log scale; {planner}: planning time)")
+    ax.set_ylabel("mean path length (px)")
+    ax.set_title(f"{name}: {entry['trials'] - entry['failures']} solved trials")
+    return _finish(figure, ax, filename)
+
+
+def save_calls_figure(entry, filename, *, name, planner="RRT", checker="exact"):
+    """Every method's mean length against its mean state-validity calls (log scale): what a user's checker pays."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=_SCATTER_SIZE)
+    ax = figure.add_subplot()
+    points = {m: (max(s.get("validity_calls_mean", 0.0), 0.5), s["length_mean"])
+              for m, s in entry["methods"].items() if s["trials"] and s.get("validity_calls_mean") == s.get(
+                  "validity_calls_mean")}
+    _scatter_by_method(ax, points, planner)
+    _reference_lines(ax, entry)
+    ax.set_xscale("log")
+    ax.set_xlabel("mean state-validity calls per path (log scale; 0 drawn at 0.5)")
+    ax.set_ylabel("mean path length (px)")
+    ax.set_title(f"{name}, --checker {checker}: length against validity calls")
+    return _finish(figure, ax, filename)
+
+
+def save_budget_figure(entry, filename, *, name):
+    """Mean length against the ``max_checks`` budget, one line per post-processor (unlimited at the right)."""
+    from matplotlib.figure import Figure
+
+    figure = Figure(figsize=_SCATTER_SIZE)
+    ax = figure.add_subplot()
+    budget = entry.get("budget") or {}
+    styles = _styles(list(entry["methods"]))
+    finite = sorted({int(k) for sweep in budget.values() for k in sweep if k != "none"})
+    unlimited_x = (finite[-1] * 2.5) if finite else 1.0
+    for method, sweep in budget.items():
+        xs, ys = [], []
+        for key, s in sweep.items():
+            if s["trials"]:
+                xs.append(unlimited_x if key == "none" else int(key))
+                ys.append(s["length_mean"])
+        order = sorted(range(len(xs)), key=xs.__getitem__)
+        ax.plot([xs[k] for k in order], [ys[k] for k in order], linewidth=1.2, label=method,
+                **styles.get(method, {}))
+    _reference_lines(ax, entry)
+    if not budget:
+        ax.text(0.5, 0.5, "no selected post-processor takes max_checks yet", transform=ax.transAxes,
+                ha="center", va="center")
+    ax.set_xscale("log")
+    if finite:
+        ax.set_xticks([*finite, unlimited_x], [*map(str, finite), "unlimited"])
+    ax.set_xlabel("max_checks budget (log scale)")
+    ax.set_ylabel("mean path length (px)")
+    ax.set_title(f"{name}: length against the check budget")
+    return _finish(figure, ax, filename)
+
+
 def write_figures(result, directory):
-    """Per map: ``<map>_paths.png`` (needs the run's kept paths) and ``<map>_scatter.png``; the files written."""
+    """Per map: ``<map>_paths.png`` (needs the run's kept paths), ``<map>_scatter.png`` (length against time),
+    ``<map>_calls.png`` (length against validity calls) and, with a budget sweep, ``<map>_budget.png``."""
     from ..maps import PolygonMap
 
+    planner = result["config"].get("planner_name", "RRT")
+    checker = result["config"].get("checker", "exact")
     directory = Path(directory)
     directory.mkdir(parents=True, exist_ok=True)
     written = []
@@ -92,5 +178,9 @@ def write_figures(result, directory):
         if run is not None and "map" in entry:
             world = PolygonMap.from_dict(entry["map"], source=name)
             written.append(save_paths_figure(world, run, directory / f"{name}_paths.png", name=name))
-        written.append(save_scatter_figure(entry, directory / f"{name}_scatter.png", name=name))
+        written.append(save_scatter_figure(entry, directory / f"{name}_scatter.png", name=name, planner=planner))
+        written.append(save_calls_figure(entry, directory / f"{name}_calls.png", name=name, planner=planner,
+                                         checker=checker))
+        if "budget" in entry:
+            written.append(save_budget_figure(entry, directory / f"{name}_budget.png", name=name))
     return written

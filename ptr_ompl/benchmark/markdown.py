@@ -24,6 +24,10 @@ def _f(value, spec):
     return format(value, spec) if isinstance(value, (int, float)) and math.isfinite(value) else "-"
 
 
+def _pct(value):
+    return f"{100 * value:.0f}%" if isinstance(value, float) and math.isfinite(value) else "-"
+
+
 def _paper_rows(name, entry):
     rrt, ptr = entry["methods"]["RRT"], entry["methods"].get("PTR")
     paper = PAPER_TABLES.get(name)
@@ -49,19 +53,23 @@ def _paper_rows(name, entry):
 
 def _method_rows(entry):
     rows = ["| method | length (px) | sd | % RRT | % optimum | gap to taut string | below taut | "
-            "time median (ms) | time mean (ms) | time / RRT (median) | states | motion checks | valid | vs PTR |",
-            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+            "time median (ms) | time mean (ms) | time / RRT (median) | states | motion checks | valid | "
+            "validity calls | valid (own checker) | collides at 10x | vs PTR |",
+            "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     ptr = entry["methods"].get("PTR")
     for name, s in entry["methods"].items():
         if not s["trials"]:
-            rows.append(f"| {name} | no result ({s['errors']} errors) |" + " |" * 12)
+            why = f"not run: {s.get('skip_reason', '')}" if s.get("skipped") else f"no result ({s['errors']} errors)"
+            rows.append(f"| {name} | {why} |" + " |" * 15)
             continue
         rows.append(
             f"| {'RRT (planning)' if name == 'RRT' else name} | {s['length_mean']:.1f} | {s['length_std']:.1f} "
             f"| {s['length_pct_rrt']:.1f} | {s['length_pct_optimal']:.1f} | {_f(s['homotopic_gap_pct_mean'], '+.1f')}% "
             f"| {100 * s['below_homotopic_fraction']:.0f}% | {s['time_ms_median']:.2f} | {s['time_ms_mean']:.2f} "
-            f"| {s['time_ratio_median']:.3f} | {s['states_mean']:.1f} | {s['checks_mean']:.1f} "
-            f"| {100 * s['valid_fraction']:.0f}% | {'' if name == 'RRT' else versus_ptr(s, ptr)} |")
+            f"| {s['time_ratio_median']:.3f} | {s['states_mean']:.1f} | {_f(s['checks_mean'], '.1f')} "
+            f"| {100 * s['valid_fraction']:.0f}% | {_f(s.get('validity_calls_mean'), '.1f')} "
+            f"| {_pct(s.get('valid_own_fraction'))} | {_pct(s.get('collides_10x_fraction'))} "
+            f"| {'' if name == 'RRT' else versus_ptr(s, ptr)} |")
     return rows
 
 
@@ -99,7 +107,10 @@ def format_markdown(result, *, command, discussion=None):
         f"ptr_ompl {config['ptr_ompl_version']}, OMPL {config['ompl_version']}, Python {config['python']}, "
         f"{config['platform']}.",
         "",
-        f"Setup: {config['planner']}, time limit {config['time_limit']:g} s per trial (an approximate "
+        f"Setup: {config['planner']}; checker {config.get('checker', 'exact')}"
+        + (f" at resolution {config['resolution']:g}" if config.get("resolution") is not None else "")
+        + (f", an SE(2) box robot {config['robot'][0]:g} x {config['robot'][1]:g}" if config.get("robot") else "")
+        + f"; time limit {config['time_limit']:g} s per trial (an approximate "
         "solution is a failure and never averaged in). Every post-processor gets its own copy of the same raw "
         f"path. ropeShortcutPath delta: {config['rope_delta']} "
         f"({', '.join(f'{k} {v:g} px' for k, v in config['rope_delta_px'].items())}); simplify budget "

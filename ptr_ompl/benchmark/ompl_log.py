@@ -3,10 +3,11 @@
 ``ot.Benchmark`` drops properties written from Python (OMPL-NOTES), so the log
 is written here, following the grammar in OMPL's ``doc/markdown/benchmark.md``.
 A log holds one experiment, so each map gets its own file. Each "planner" is
-RRT followed by one post-processor (``geometric_RRT+PTR``, ...; plain
-``geometric_RRT`` is the raw path), with OMPL's property names: ``time`` is
+the planner followed by one post-processor (``geometric_RRT+PTR``, ...; plain
+``geometric_RRT`` is the raw path; ``--planner`` changes the first part), with OMPL's property names: ``time`` is
 RRT's planning time, ``simplification time`` the post-processor's own time,
-``simplified solution length`` its result. Build the database with::
+``simplified solution length`` its result; a motion check count the run cannot reach (OMPL's
+discrete validator) is left empty. Build the database with::
 
     ompl_benchmark_statistics bench.map1.log bench.map2.log -d bench.db
 """
@@ -35,6 +36,7 @@ _RUN_PROPERTIES = (
     ("correct solution", "BOOLEAN"),
     ("graph states", "INTEGER"),
     ("planning motion checks", "INTEGER"),
+    ("planning validity calls", "INTEGER"),
     ("taut string length", "REAL"),
     ("seed", "INTEGER"),
 )
@@ -44,6 +46,10 @@ _SIMPLIFIED_PROPERTIES = (
     ("simplified solution segments", "INTEGER"),
     ("simplified correct solution", "BOOLEAN"),
     ("simplification motion checks", "INTEGER"),
+    ("simplification validity calls", "INTEGER"),
+    ("simplified solution valid own checker", "BOOLEAN"),
+    ("simplified solution valid exact", "BOOLEAN"),
+    ("simplified solution collides 10x", "BOOLEAN"),
 )
 
 
@@ -72,7 +78,7 @@ def _run_row(run, record):
     values = [
         rrt["time_ms"] / 1000.0, run["solved"] or run["approximate"], run["approximate"], run["status"],
         rrt["length"] if has_path else None, rrt["states"] - 1 if has_path else None,
-        rrt["valid"] if has_path else None, run["graph_states"], rrt["checks"],
+        rrt["valid"] if has_path else None, run["graph_states"], rrt["checks"], rrt.get("validity_calls"),
         run["homotopic_length"] if run["solved"] else None, run["seed"],
     ]
     kinds = [kind for _, kind in _RUN_PROPERTIES]
@@ -80,13 +86,20 @@ def _run_row(run, record):
         ok = run["solved"] and "length" in record
         values += [record["time_ms"] / 1000.0 if ok else None, record["length"] if ok else None,
                    record["states"] - 1 if ok else None, record["valid"] if ok else None,
-                   record["checks"] if ok else None]
+                   record["checks"] if ok else None, record.get("validity_calls") if ok else None,
+                   record.get("valid_own") if ok else None, record.get("valid_exact") if ok else None,
+                   record.get("collides_10x") if ok else None]
         kinds += [kind for _, kind in _SIMPLIFIED_PROPERTIES]
     return "".join(f"{_value(v, k)}; " for v, k in zip(values, kinds))
 
 
 def _planner_settings(config, name, method):
-    settings = [f"range = {config['map_steps'][name]:g}", "goal_bias = OMPL default (0.05)"]
+    settings = [f"range = {config['map_steps'][name]:g} (where the planner has one)", "other parameters: OMPL defaults",
+                f"checker = {config.get('checker', 'exact')}"]
+    if config.get("resolution") is not None:
+        settings.append(f"resolution = {config['resolution']:g}")
+    if config.get("robot"):
+        settings.append(f"robot = {config['robot'][0]:g} x {config['robot'][1]:g} box in SE(2)")
     if method is not None:
         settings.append(f"post_processor = {method}")
         if method == "ropeShortcutPath":
@@ -100,7 +113,8 @@ def _setup_text(name, entry, config):
     return "\n".join([
         f"map {name} ({config['map_files'].get(name) or 'built in Python'})",
         f"planner: {config['planner']}",
-        f"state space: R^2 over the map, exact polygon checkers (ptr_ompl PolygonMap.simple_setup)",
+        f"state space: {config.get('state_space', 'R^2')} over the map; checker {config.get('checker', 'exact')}"
+        + (f" at resolution {config['resolution']:g}" if config.get("resolution") is not None else ""),
         f"seeding: {config['seeding']}",
         f"optimal length: {entry['optimal_length']!r}",
         f"time limit: {config['time_limit']:g} s; failures (no exact solution): {entry['failures']}",
@@ -132,7 +146,8 @@ def format_ompl_log(name, entry, config, *, started=None):
         f"{1 + len(methods)} planners",
     ]
     for method in [None, *methods]:
-        lines.append("geometric_RRT" if method is None else f"geometric_RRT+{method}")
+        planner = f"geometric_{config.get('planner_name', 'RRT')}"
+        lines.append(planner if method is None else f"{planner}+{method}")
         settings = _planner_settings(config, name, method)
         lines.append(f"{len(settings)} common properties")
         lines += settings
