@@ -1,0 +1,142 @@
+"""The drop-in case of the benchmark: --checker si|discrete, --robot, --planner, --budget, the new columns."""
+
+import csv
+import json
+import math
+
+import pytest
+
+from ptr_ompl import ParameterError, PolygonMap
+from ptr_ompl.benchmark import run_benchmark
+from ptr_ompl.benchmark.report import format_tables
+from ptr_ompl.benchmark.setups import check_planner
+from ptr_ompl.benchmark.trials import budget_methods
+from ptr_ompl.cli import build_parser, main
+
+NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x")
+METHODS = ("PTR", "reduceVertices", "VertexPulling")
+
+
+def wall_world(name="wall"):
+    return PolygonMap(200, 200, [[(80, 0), (120, 0), (120, 150), (80, 150)]], (20, 20), (180, 20), step=20,
+                      name=name)
+
+
+def test_cli_parses_the_new_options():
+    args = build_parser().parse_args(["bench", "--checker", "discrete", "--resolution", "0.005", "--robot", "6", "2",
+                                      "--planner", "PRM", "--budget", "100", "300"])
+    assert (args.checker, args.resolution, args.robot, args.planner, args.budget) == \
+        ("discrete", 0.005, [6.0, 2.0], "PRM", [100, 300])
+    args = build_parser().parse_args(["bench", "--budget"])
+    assert args.budget == [] and args.checker is None and args.planner is None
+
+
+@pytest.mark.parametrize("checker", ["si", "discrete"])
+def test_si_and_discrete_runs_record_the_new_fields(checker):
+    result = run_benchmark([wall_world()], trials=1, seed=2, methods=(*METHODS, "HomotopicShortestPath"),
+                           checker=checker)
+    assert result["config"]["checker"] == checker
+    assert result["config"]["resolution"] == (0.01 if checker == "discrete" else None)
+    run = result["maps"]["wall"]["runs"][0]
+    assert run["solved"]
+    for name in METHODS:
+        record = run["methods"][name]
+        assert set(NEW_FIELDS) <= set(record), (name, record)
+        assert record["valid_own"] and record["length"] <= run["RRT"]["length"] + 1e-9
+        if name != "reduceVertices":
+            assert record["motion_checks"] > 0                  # ptr_ompl's post-processors count their own
+        assert (record["collides_10x"] is None) == (checker == "si")
+    assert run["methods"]["PTR"]["validity_calls"] > 0          # input validation calls si.isValid per state
+    assert run["RRT"]["validity_calls"] > 0
+    if checker == "discrete":
+        assert run["methods"]["reduceVertices"]["motion_checks"] is None       # OMPL's validator keeps its count
+        assert run["RRT"]["motion_checks"] is None
+    else:
+        assert run["methods"]["reduceVertices"]["motion_checks"] > 0
+        assert all(run["methods"][m]["valid_exact"] for m in METHODS)
+    assert "needs a polygon map" in run["methods"]["HomotopicShortestPath"]["skipped"]
+    text = format_tables(result)
+    assert "not run: HomotopicShortestPath needs a polygon map" in text
+
+
+def test_exact_mode_counts_validity_calls_and_keeps_todays_paths():
+    result = run_benchmark([wall_world()], trials=1, seed=2, methods=("PTR",), keep_paths=True)
+    run = result["maps"]["wall"]["runs"][0]
+    assert result["config"]["checker"] == "exact" and run["RRT"]["validity_calls"] > 0
+    assert run["methods"]["PTR"]["collides_10x"] is None and run["methods"]["PTR"]["valid_own"]
+
+
+@pytest.mark.parametrize("planner", ["RRTConnect", "PRM"])
+def test_other_planners_run(planner):
+    result = run_benchmark([wall_world()], trials=1, seed=0, methods=("PTR",), planner=planner, time_limit=5.0)
+    assert result["config"]["planner_name"] == planner
+    entry = result["maps"]["wall"]
+    assert entry["failures"] == 0 and entry["methods"]["PTR"]["valid_fraction"] == 1.0
+    assert format_tables(result).count(f"{planner} (planning)") == 1
+
+
+def test_an_unknown_planner_is_one_line_and_exit_status_2(capsys):
+    with pytest.raises(ParameterError, match="RRTConnect"):
+        check_planner("RRTfoo")
+    assert main(["bench", "--maps", "map3", "--trials", "1", "--planner", "RRTfoo"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown planner 'RRTfoo'" in err and len(err.strip().splitlines()) == 1
+
+
+def test_robot_refuses_an_exact_checker():
+    with pytest.raises(ParameterError, match="--robot"):
+        run_benchmark([wall_world()], trials=1, robot=(6, 2), checker="si")
+    with pytest.raises(ParameterError, match="robot"):
+        run_benchmark([wall_world()], trials=1, robot=(6, -2))
+
+
+def test_robot_runs_in_se2_and_keeps_start_and_goal():
+    result = run_benchmark([wall_world()], trials=1, seed=1, methods=("PTR", "VertexPulling"),
+                           robot=(6, 2), planner="RRTConnect", keep_paths=True, resolution=0.05)
+    assert result["config"]["robot"] == [6.0, 2.0] and result["config"]["checker"] == "discrete"
+    run = result["maps"]["wall"]["runs"][0]
+    assert run["solved"]
+    for name in ("PTR", "VertexPulling"):
+        record = run["methods"][name]
+        assert "error" not in record, record
+        assert record["valid_own"] and record["validity_calls"] > 0 and record["motion_checks"] > 0
+        assert run["paths"][name][0] == pytest.approx([20, 20]) and run["paths"][name][-1] == pytest.approx([180, 20])
+        assert record["length"] <= run["RRT"]["length"] + 1e-9
+
+
+def test_json_and_csv_carry_the_new_columns(tmp_path, capsys):
+    out = tmp_path / "out"
+    wall_world().to_file(tmp_path / "wall.json")
+    assert main(["bench", "--maps", str(tmp_path / "wall.json"), "--trials", "1", "--jobs", "1", "--checker",
+                 "discrete", "--methods", "PTR", "reduceVertices", "--json", str(out / "r.json"),
+                 "--csv", str(out / "r.csv"), "--figures", str(out / "fig"), "--budget", "50"]) == 0
+    printed = capsys.readouterr().out
+    assert "calls" in printed.splitlines()[0] or "resolution 0.01" in printed.splitlines()[0]
+    data = json.loads((out / "r.json").read_text())
+    assert data["config"]["budgets"] == [50, "none"]
+    summary = data["maps"]["wall"]["methods"]["PTR"]
+    assert summary["validity_calls_mean"] > 0 and summary["collides_10x_fraction"] is not None
+    rows = list(csv.DictReader((out / "r.csv").open()))
+    assert set(NEW_FIELDS) <= set(rows[0])
+    assert all(r["validity_calls"] for r in rows)
+    assert [r["motion_checks"] for r in rows if r["method"] == "reduceVertices"] == [""]
+    for name in ("wall_scatter.png", "wall_calls.png", "wall_budget.png"):
+        assert (out / "fig" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_budget_sweep_runs_methods_that_take_max_checks(monkeypatch):
+    from ptr_ompl.postprocessors import POST_PROCESSORS, PostTriangularRewiring
+
+    class Budgeted(PostTriangularRewiring):
+        """PTR that stops after ``max_checks`` motion checks (a stand-in for the real budgets)."""
+
+        def __init__(self, si, *, max_checks=None, **kwargs):
+            super().__init__(si, **kwargs)
+            self.max_checks = max_checks
+
+    monkeypatch.setitem(POST_PROCESSORS, "BudgetedPTR", Budgeted)
+    assert budget_methods(["PTR", "BudgetedPTR", "reduceVertices"]) == ["BudgetedPTR"]
+    result = run_benchmark([wall_world()], trials=1, seed=0, methods=("BudgetedPTR",), budget=[10, None])
+    sweep = result["maps"]["wall"]["budget"]["BudgetedPTR"]
+    assert list(sweep) == ["10", "none"] and all(s["trials"] == 1 for s in sweep.values())
+    assert math.isfinite(sweep["none"]["length_mean"])
