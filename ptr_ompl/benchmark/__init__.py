@@ -2,6 +2,7 @@
 
 * :mod:`.run`: :func:`run_benchmark` (the whole run, serial, ``--jobs`` or Dask) and the CLI options.
 * :mod:`.trials`: one trial (plan, then every method on a copy of the raw path) and the methods' list.
+* :mod:`.setups`: the checkers a trial runs on (``--checker``, ``--robot``, ``--planner``), counting calls.
 * :mod:`.report`: per-map summaries, the text tables, CSV, the paper's tables and targets.
 * :mod:`.markdown`, :mod:`.ompl_log`, :mod:`.figures`: ``--markdown``, ``--ompl-log`` and ``--figures``.
 

@@ -1,11 +1,14 @@
 """One benchmark trial, and running many of them on any ``concurrent.futures.Executor``.
 
-A trial plans once with stock OMPL ``og.RRT`` on a map's
-:meth:`~ptr_ompl.maps.polygon_map.PolygonMap.simple_setup` (range = the map's step,
-OMPL's default goal bias) until its first exact solution, then hands every
-post-processor its own copy of that raw path and records, for each, the
-length, its own time, the state count, the motion checks it spent and whether
-the result is valid under the exact checker (``world.path_free``).
+A trial plans once with a stock OMPL planner (``og.RRT`` unless ``--planner``; range = the
+map's step, OMPL's other defaults) on the set-up ``--checker`` / ``--robot`` choose
+(:mod:`ptr_ompl.benchmark.setups`; by default the map's exact checkers, as
+:meth:`~ptr_ompl.maps.polygon_map.PolygonMap.simple_setup`) until its first exact solution,
+then hands every post-processor its own copy of that raw path and records, for each, the
+length, its own time, the state count, the motion checks it spent (None where OMPL's
+discrete validator keeps the count), the state-validity calls it caused, and whether the
+result is valid under the run's own checkers, under the exact check and (``discrete``) at
+ten times the resolution.
 
 Reproducibility: OMPL draws every object's seed from one process-wide
 sequence, and :func:`~ptr_ompl.adapters.seed_ompl` restarts that
