@@ -37,11 +37,12 @@ from .postprocessors import (  # importing the package registers every post-proc
     MidpointInterpolation,
     PathPostProcessor,
     PostTriangularRewiring,
+    TautDropIn,
     VertexPulling,
     register_post_processor,
 )
 
-from .version import __version__
+from .version import __version__  # noqa: F401  (ptr_ompl.__version__)
 
 __all__ = [
     "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError",
@@ -51,6 +52,6 @@ __all__ = [
     "path_to_array", "path_from_array", "seed_ompl",
     "shortest_path", "shortest_path_length",
     "homotopic_shortest_path", "homotopic_shortest_path_length", "HomotopicShortestPath",
-    "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling",
+    "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "TautDropIn",
     "PathPostProcessor", "PostTriangularRewiring", "POST_PROCESSORS", "register_post_processor",
 ]

@@ -140,3 +140,21 @@ def test_budget_sweep_runs_methods_that_take_max_checks(monkeypatch):
     sweep = result["maps"]["wall"]["budget"]["BudgetedPTR"]
     assert list(sweep) == ["10", "none"] and all(s["trials"] == 1 for s in sweep.values())
     assert math.isfinite(sweep["none"]["length_mean"])
+
+
+def test_raster_runs_check_one_pixel_per_state_on_image_maps_and_report_exact_validity():
+    result = run_benchmark(["floorplan"], trials=1, seed=0, methods=("PTR", "TautDropIn"), checker="raster", jobs=2)
+    assert result["config"]["checker"] == "raster" and result["config"]["resolution"] == 0.01
+    run = result["maps"]["floorplan"]["runs"][0]
+    assert run["solved"]
+    for name in ("PTR", "TautDropIn"):
+        record = run["methods"][name]
+        assert record["valid_own"] and record["validity_calls"] > 0
+        assert isinstance(record["valid_exact"], bool) and isinstance(record["collides_10x"], bool)
+    # the pixel lookup is a different checker from the exact one: it counts pixels, not geometry
+    from ptr_ompl import load_map
+
+    grid = load_map("floorplan").raster
+    assert grid is not None and grid.occupied.shape == (240, 360)
+    with pytest.raises(ParameterError, match="needs an image map"):
+        run_benchmark([wall_world()], trials=1, methods=("PTR",), checker="raster")

@@ -182,7 +182,9 @@ def test_any_space_through_checkMotion():
     assert path.length() < before and path.check()
     coords = [(s[0], s[1], s[2]) for s in path.getStates()]
     assert coords[0] == (1, 1, 1) and coords[-1] == (9, 9, 9)
-    assert ptr.last_stats.checks > 0 and ptr.last_stats.input_checks == 5
+    # lazy input validation through si: the states, then only the input segments the output keeps
+    kept = path.getStateCount() - 1
+    assert ptr.last_stats.checks > 0 and ptr.last_stats.input_checks <= kept
 
 
 def test_rrt_path_on_a_polygon_map():

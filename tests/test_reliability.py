@@ -96,7 +96,8 @@ def test_scaling_routes_agree():
         batched, serial = [r for r in rows if r["n"] == n]
         assert batched["kept"] == serial["kept"] >= 2
         assert serial["checks"] >= n - 2          # one pass tests every triangle at least once
-        assert batched["input_checks"] == serial["input_checks"]
+        # the polygon route validates every input segment; the generic route only those kept (lazy validation)
+        assert batched["input_checks"] == n - 1 and serial["input_checks"] <= serial["kept"] - 1
 
 
 def test_longrun_keeps_memory_flat_and_leaks_nothing():

@@ -8,10 +8,10 @@ touching at a corner) between samples. ``calls`` counts the lookups.
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 from ompl import base as ob
+
+from ..maps.raster import RasterGrid
 
 __all__ = ["RasterValidityChecker"]
 
@@ -33,21 +33,10 @@ class RasterValidityChecker(ob.StateValidityChecker):
 
     def __init__(self, si, grid, *, origin=(0.0, 0.0), resolution=1.0, flip_y=False):
         super().__init__(si)
-        self._free = ~np.asarray(grid, dtype=bool)
-        self._h, self._w = self._free.shape
-        self._x0, self._y0 = float(origin[0]), float(origin[1])
-        self._res = float(resolution)
-        self._flip = bool(flip_y)
+        self.grid = RasterGrid(np.asarray(grid, dtype=bool), (float(origin[0]), float(origin[1])), float(resolution),
+                               bool(flip_y))
         self.calls = 0
 
     def isValid(self, state):
         self.calls += 1
-        gx = (state[0] - self._x0) / self._res
-        gy = (state[1] - self._y0) / self._res
-        if not (0.0 <= gx <= self._w and 0.0 <= gy <= self._h):
-            return False
-        c = min(int(math.floor(gx)), self._w - 1)
-        r = min(int(math.floor(gy)), self._h - 1)
-        if self._flip:
-            r = self._h - 1 - r
-        return bool(self._free[r, c])
+        return self.grid.is_free(state[0], state[1])

@@ -8,6 +8,8 @@ two exact geometric algorithms, from a *world* object with the interface of
 * :mod:`.midpoint`: midpoint and bidirectional interpolation.
 * :mod:`.subsequence`: the shortest subsequence (optimal PTR-style shortcuts).
 * :mod:`.vertex_pulling` (with its :mod:`.dense_jumps` step): vertex pulling.
+* :mod:`.taut_dropin` (over :mod:`.dropin_walker`): the drop-in post-processor's algorithm, in
+  validity-checker calls on the discrete validator's own states.
 * :mod:`.primitives` and :mod:`.options`: the callables and option checks those share.
 * :mod:`.visibility_graph`: the exact shortest path (visibility graph + Dijkstra).
 * :mod:`.taut_string` (over :mod:`.triangulation`): the shortest homotopic path.
@@ -18,10 +20,11 @@ from .rewiring import RewireStats, post_triangular_rewiring, post_triangular_rew
 from .visibility_graph import shortest_path, shortest_path_length
 from .subsequence import shortest_subsequence
 from .taut_string import homotopic_shortest_path, homotopic_shortest_path_length
+from .taut_dropin import taut_dropin
 from .vertex_pulling import pull_vertices
 
 __all__ = [
     "RewireStats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
-    "midpoint_interpolation", "bidirectional_interpolation", "shortest_subsequence", "pull_vertices",
+    "midpoint_interpolation", "bidirectional_interpolation", "shortest_subsequence", "pull_vertices", "taut_dropin",
     "shortest_path", "shortest_path_length", "homotopic_shortest_path", "homotopic_shortest_path_length",
 ]

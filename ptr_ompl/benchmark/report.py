@@ -339,7 +339,9 @@ def format_tables(result):
             f"{planner} (range = map step where it has one, first exact solution)")
     checker = config.get("checker", "exact")
     where = {"exact": "exact checkers", "si": "exact checkers behind si.checkMotion (no fast path)",
-             "discrete": f"OMPL's discrete motion validator at resolution {config.get('resolution')}"}[checker]
+             "discrete": f"OMPL's discrete motion validator at resolution {config.get('resolution')}",
+             "raster": f"one pixel lookup per state behind OMPL's discrete motion validator at resolution "
+                       f"{config.get('resolution')}"}[checker]
     if config.get("robot"):
         where = f"SE(2), a {config['robot'][0]:g} x {config['robot'][1]:g} box, " + where
     blocks = [f"{head} + post-processors; {config['trials']} trials per map, "

@@ -171,11 +171,12 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         Keep every trial's waypoints in ``maps[name]["runs"][k]["paths"]`` (for figures).
     dask : str or None, keyword-only
         Address of a Dask scheduler to run the trials on (needs ``distributed``).
-    checker : {"exact", "si", "discrete"} or None, keyword-only
+    checker : {"exact", "si", "discrete", "raster"} or None, keyword-only
         The checkers every trial plans and post-processes with (default ``exact``; see
-        :mod:`ptr_ompl.benchmark.setups`); a ``robot`` implies ``discrete``.
+        :mod:`ptr_ompl.benchmark.setups`); a ``robot`` implies ``discrete``. ``raster`` needs
+        image maps: their pixel grid, one lookup per state, behind OMPL's discrete validator.
     resolution : float or None, keyword-only
-        OMPL's validity-checking resolution for ``discrete`` (default 0.01, OMPL's own).
+        OMPL's validity-checking resolution for ``discrete`` and ``raster`` (default 0.01, OMPL's own).
     robot : (float, float) or None, keyword-only
         Plan in SE(2) for a ``W x H`` box (footprint checked exactly, motions discretely).
     planner : str or None, keyword-only
@@ -211,6 +212,8 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     tasks = []
     for name, world in worlds:
         data = world.to_dict()
+        if world.raster is not None:            # the pixel grid travels with the map (not in map files)
+            data["raster"] = world.raster.to_dict()
         key = hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()
         tasks += [TrialTask(name, data, key, k, seed + k, chosen, time_limit, deltas[name], simplify_time,
                             keep_paths, checker, resolution, robot, planner, budgets) for k in range(trials)]
@@ -252,7 +255,7 @@ def _budgets(budget):
 def _setup_config(checker, resolution, robot, planner, budgets, methods):
     config = {
         "checker": checker,
-        "resolution": resolution if checker == "discrete" else None,
+        "resolution": resolution if checker in ("discrete", "raster") else None,
         "robot": list(robot) if robot is not None else None,
         "planner": (f"ompl.geometric.{planner}, range = map step where it has one, until its first exact "
                     "solution or the time limit"),
@@ -342,7 +345,8 @@ def add_arguments(parser):
                         help="simplify(path, maxTime) budget in s (default 0.001)")
     parser.add_argument("--checker", choices=CHECKERS, default=None,
                         help="exact (default): polygon checkers and the post-processors' fast path; si: the exact "
-                        "tests behind si.checkMotion; discrete: OMPL's DiscreteMotionValidator at --resolution")
+                        "tests behind si.checkMotion; discrete: OMPL's DiscreteMotionValidator at --resolution; "
+                        "raster (image maps): one pixel lookup per state behind that validator, as OMPL's demos")
     parser.add_argument("--resolution", type=float, default=None,
                         help=f"validity-checking resolution of --checker discrete (default {DEFAULT_RESOLUTION:g}, "
                         "OMPL's)")

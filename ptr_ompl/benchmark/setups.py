@@ -6,6 +6,9 @@
   ``PolygonMotionValidator``): every post-processor goes through ``si.checkMotion``.
 * ``discrete``: the map's state test behind OMPL's own ``DiscreteMotionValidator`` (no motion
   validator set) at ``resolution``, as a typical user's script has it.
+* ``raster`` (image maps): the map's pixel grid, one lookup per state
+  (:class:`~ptr_ompl.maps.raster.RasterGrid`), behind the same validator: what an OMPL user's
+  script on an image runs today. The exact check then says how often a result clips a pixel.
 * a robot (``--robot W H``): SE(2) over the map, a ``W x H`` box centred at the state and rotated by
   its yaw, checked exactly against the map's free region; motions by OMPL's discrete validator.
 
@@ -30,7 +33,9 @@ __all__ = ["CHECKERS", "DEFAULT_CHECKER", "DEFAULT_RESOLUTION", "DEFAULT_PLANNER
            "planner_names", "check_checker", "check_planner", "check_robot", "check_resolution", "make_setup",
            "make_planner", "solve"]
 
-CHECKERS = ("exact", "si", "discrete")
+CHECKERS = ("exact", "si", "discrete", "raster")
+# checkers whose motions OMPL's DiscreteMotionValidator tests (at --resolution)
+DISCRETE_CHECKERS = ("discrete", "raster")
 DEFAULT_CHECKER = "exact"
 DEFAULT_RESOLUTION = 0.01       # OMPL's default validity-checking resolution (share of the space's maximum extent)
 DEFAULT_PLANNER = "RRT"
@@ -140,15 +145,22 @@ def _footprint_test(world, robot):
 def _space(world, robot):
     space = ob.SE2StateSpace() if robot is not None else ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0, 0.0)
-    bounds.setHigh(0, world.width)
-    bounds.setLow(1, 0.0)
-    bounds.setHigh(1, world.height)
+    xmin, ymin, xmax, ymax = world.bounds
+    bounds.setLow(0, xmin)
+    bounds.setHigh(0, xmax)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(1, ymax)
     space.setBounds(bounds)
     return space
 
 
-def _state_test(world, robot):
+def _state_test(world, robot, mode=None):
+    if mode == "raster":
+        # one pixel per state, as OMPL's Point2DPlanning demo checks an image
+        if world.raster is None:
+            raise ParameterError(f"--checker raster needs an image map; {world.name or 'this map'} has no pixel grid")
+        lookup = world.raster.is_free
+        return lambda state: lookup(state[0], state[1])
     if robot is None:
         return lambda state: world.is_free((state[0], state[1]))
     footprint = _footprint_test(world, robot)
@@ -174,7 +186,7 @@ class BenchSetup:
         self.world, self.mode, self.resolution, self.robot = world, checker, resolution, robot
         self.ss = og.SimpleSetup(_space(world, robot))
         si = self.ss.getSpaceInformation()
-        test = _state_test(world, robot)
+        test = _state_test(world, robot, checker)
         self.checker = CountingValidityChecker(si, test)
         self.ss.setStateValidityChecker(self.checker)
         self.validator = None
@@ -233,7 +245,7 @@ class BenchSetup:
 
     def collides_10x(self, rows):
         """True when the result collides at resolution / 10 (``discrete`` runs only; else None)."""
-        if self.mode != "discrete":
+        if self.mode not in DISCRETE_CHECKERS:
             return None
         return not self.recheck(rows, RECHECK_FACTOR)
 
@@ -243,7 +255,7 @@ class BenchSetup:
         if si is None:
             # the resolution lives in the space: a re-check needs its own space, not this setup's
             si = ob.SpaceInformation(_space(self.world, self.robot))
-            si.setStateValidityChecker(_state_test(self.world, self.robot))
+            si.setStateValidityChecker(_state_test(self.world, self.robot, self.mode))
             si.setStateValidityCheckingResolution(self.resolution / factor)
             si.setup()
             self._rechecks[factor] = si

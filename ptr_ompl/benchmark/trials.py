@@ -124,7 +124,13 @@ def _world(task):
 
         if len(_WORLD_CACHE) >= _WORLD_CACHE_SIZE:
             _WORLD_CACHE.clear()
-        world = _WORLD_CACHE[task.map_key] = PolygonMap.from_dict(task.map_data, source=task.map_name)
+        from ..maps.raster import RasterGrid
+
+        data = dict(task.map_data)
+        raster = data.pop("raster", None)
+        world = _WORLD_CACHE[task.map_key] = PolygonMap.from_dict(data, source=task.map_name)
+        if raster is not None:
+            world.raster = RasterGrid.from_dict(raster)
     return world
 
 

@@ -44,7 +44,7 @@ import numpy as np
 
 from ..errors import MapError
 from .polygon_map import PolygonMap
-from .raster import occupancy_to_polygons, world_to_pixel
+from .raster import RasterGrid, occupancy_to_polygons, world_to_pixel
 
 __all__ = ["MAX_PIXELS", "IMAGE_SUFFIXES", "YAML_SUFFIXES", "load_image_map", "read_ros_yaml",
            "read_image", "polygon_map_from_grid", "image_occupancy", "ros_occupancy", "load_image_source",
@@ -219,9 +219,11 @@ def polygon_map_from_grid(occupied, *, start, goal, origin=(0.0, 0.0), resolutio
     raster = occupancy_to_polygons(grid, origin=(x0, y0), resolution=resolution, flip_y=flip_y)
     if step is None:
         step = max(raster.width, raster.height) / 20.0
-    return PolygonMap.from_obstacle_region(raster.width, raster.height, raster.region, start, goal, step=step,
-                                           name=name, description=description, source=source,
-                                           origin=(x0, y0), pinches=raster.pinches)
+    world = PolygonMap.from_obstacle_region(raster.width, raster.height, raster.region, start, goal, step=step,
+                                            name=name, description=description, source=source,
+                                            origin=(x0, y0), pinches=raster.pinches)
+    world.raster = RasterGrid(grid, (x0, y0), float(resolution), bool(flip_y))
+    return world
 
 
 def _all_touching_occupied(grid, x, y, origin, resolution, flip_y):

@@ -108,6 +108,10 @@ class PolygonMap:
     False
     """
 
+    #: The pixel grid an image map was made from (:class:`ptr_ompl.maps.raster.RasterGrid`), None for
+    #: other maps: what a pixel-lookup checker needs. Not written to map files.
+    raster = None
+
     def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
                  description="", source=None, origin=(0.0, 0.0), pinches=()):
         where = self._init_header(width, height, step, name, description, source, origin)

@@ -39,12 +39,54 @@ from dataclasses import dataclass
 import numpy as np
 import shapely
 
-__all__ = ["RasterPolygons", "occupancy_to_polygons", "pixel_to_world", "world_to_pixel", "maze_grid",
+__all__ = ["RasterGrid", "RasterPolygons", "occupancy_to_polygons", "pixel_to_world", "world_to_pixel", "maze_grid",
            "floorplan_grid"]
 
 # Direction codes of the axis-aligned run directions: +x, +y, -x, -y (counter-clockwise order,
 # so code + 1 mod 4 is a left turn).
 _DIRS = np.array([(1, 0), (0, 1), (-1, 0), (0, -1)], dtype=np.int64)
+
+
+@dataclass(frozen=True)
+class RasterGrid:
+    """An occupancy grid and its pixel-to-world mapping (see :func:`occupancy_to_polygons`).
+
+    ``occupied`` is the (H, W) boolean grid; :meth:`is_free` looks up the one
+    pixel a point falls in, as OMPL's ``Point2DPlanning`` demo does (a point
+    on an edge takes the pixel above/right of it; the far border the last
+    pixel; outside the grid is not free).
+
+    >>> grid = RasterGrid(np.array([[False, True]]))
+    >>> grid.is_free(0.5, 0.5), grid.is_free(1.5, 0.5), grid.is_free(2.5, 0.5)
+    (True, False, False)
+    """
+
+    occupied: np.ndarray
+    origin: tuple = (0.0, 0.0)
+    resolution: float = 1.0
+    flip_y: bool = False
+
+    def is_free(self, x, y):
+        """True when the pixel holding ``(x, y)`` is free (one lookup, no geometry)."""
+        h, w = self.occupied.shape
+        gx = (x - self.origin[0]) / self.resolution
+        gy = (y - self.origin[1]) / self.resolution
+        if not (0.0 <= gx <= w and 0.0 <= gy <= h):
+            return False
+        c = min(int(math.floor(gx)), w - 1)
+        r = min(int(math.floor(gy)), h - 1)
+        return not bool(self.occupied[h - 1 - r if self.flip_y else r, c])
+
+    def to_dict(self):
+        """The grid as JSON-ready data (rows of 0/1), for sending it to a worker process."""
+        return {"occupied": self.occupied.astype(np.uint8).tolist(), "origin": list(self.origin),
+                "resolution": self.resolution, "flip_y": self.flip_y}
+
+    @classmethod
+    def from_dict(cls, data):
+        """The inverse of :meth:`to_dict`."""
+        return cls(np.asarray(data["occupied"], dtype=bool), tuple(data["origin"]), float(data["resolution"]),
+                   bool(data["flip_y"]))
 
 
 @dataclass(frozen=True)

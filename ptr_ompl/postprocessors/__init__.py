@@ -6,6 +6,7 @@
 * :mod:`.interpolation`: :class:`MidpointInterpolation`,
   :class:`BidirectionalInterpolation` and :class:`VertexPulling`.
 * :mod:`.taut_string`: :class:`HomotopicShortestPath`, the exact taut string.
+* :mod:`.dropin`: :class:`TautDropIn`, for any ``si`` behind OMPL's discrete motion validator.
 
 Importing this package registers every one of them.
 """
@@ -14,6 +15,8 @@ from .base import POST_PROCESSORS, PathPostProcessor, register_post_processor
 from .ptr import PostTriangularRewiring
 from .interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
 from .taut_string import HomotopicShortestPath
+from .dropin import TautDropIn
 
 __all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor", "PostTriangularRewiring",
-           "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "HomotopicShortestPath"]
+           "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "HomotopicShortestPath",
+           "TautDropIn"]

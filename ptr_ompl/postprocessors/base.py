@@ -86,6 +86,29 @@ def _check_input(ctx, path, xy, stats):
     return None
 
 
+def _check_input_states(ctx, path):
+    """Raise PathError unless every state of ``path`` is valid (one ``si.isValid`` each)."""
+    for i, state in enumerate(path.getStates()):
+        if not ctx.si.isValid(state):
+            raise PathError(f"state {i} of the input path is invalid; post-processors only shorten valid paths")
+
+
+def _check_kept_input_segments(ctx, states, new_states, stats):
+    """Lazy input validation: motion-check the input segments the output keeps; PathError if one collides.
+
+    The other input segments were replaced by shortcuts that were themselves
+    tested, so the output is valid whatever those segments held.
+    """
+    index = {id(s): i for i, s in enumerate(states)}
+    for a, b in zip(new_states[:-1], new_states[1:]):
+        i, j = index.get(id(a)), index.get(id(b))
+        if i is not None and j == i + 1:
+            stats.input_checks += 1
+            if not ctx.si.checkMotion(a, b):
+                raise PathError(f"motion {i} -> {j} of the input path is invalid and no shortcut replaces it; "
+                                "post-processors only shorten valid paths (it would hide the collision)")
+
+
 class PathPostProcessor:
     """Base of ptr_ompl's post-processors: validation, the polygon fast path, the in-place update.
 
@@ -95,9 +118,16 @@ class PathPostProcessor:
     states out; it may allocate new ones with ``si.allocState()``).
     ``self.world`` is the :class:`PolygonMap` behind ``si`` (or None) and
     ``self.segment_clearance`` the clearance every new segment must keep.
+
+    ``lazy_input_check`` (a class attribute, default False): on the generic
+    route (any ``si``), validate the input's states first and, after
+    processing, only the input segments the output keeps. A subclass may set
+    it when its ``_process_states`` returns the input's state objects it
+    keeps as they are and tests every segment it creates.
     """
 
     name = None
+    lazy_input_check = False
 
     def __init__(self, si, *, clearance=0.0, check_input=True):
         self._ctx = _PathContext(si, clearance)
@@ -138,7 +168,10 @@ class PathPostProcessor:
         if n < 2:
             raise PathError(f"the path has {n} state(s); a path needs at least a start and a goal")
         xy = _read_path(ctx, path)
-        if self.check_input:
+        lazy = self.check_input and xy is None and self.lazy_input_check and n >= 3
+        if lazy:
+            _check_input_states(ctx, path)
+        elif self.check_input:
             _check_input(ctx, path, xy, stats)
         if n < 3:
             return False
@@ -150,6 +183,8 @@ class PathPostProcessor:
             return True
         states = path.getStates()
         new_states = self._process_states(states, stats)
+        if lazy:
+            _check_kept_input_segments(ctx, states, new_states, stats)
         if len(new_states) == len(states) and all(a is b for a, b in zip(new_states, states)):
             return False
         new_path = og.PathGeometric(ctx.si, list(new_states))     # clones before the old states go

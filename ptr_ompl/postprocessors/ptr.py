@@ -31,9 +31,16 @@ class PostTriangularRewiring(PathPostProcessor):
         :class:`~ptr_ompl.errors.StateSpaceError` (put the clearance in that
         space's validity checker instead).
     check_input : bool, keyword-only
-        Validate the input path first (default True) and raise
+        Validate the input path (default True) and raise
         :class:`~ptr_ompl.errors.PathError` if it collides, instead of
-        silently deleting colliding states.
+        silently deleting colliding states. On a polygon map the whole path
+        is tested first (one vectorized call). Through a generic ``si`` the
+        validation is lazy: every state is tested with ``si.isValid`` first
+        (a colliding state raises), and after the rewiring only the input
+        segments that survive into the output get ``si.checkMotion`` (one
+        that collides raises); a colliding input segment that a tested
+        shortcut replaced is dropped with the states it deletes, and the
+        result is valid. On a valid input the result is exactly Algorithms 1-2's.
 
     Attributes
     ----------
@@ -43,6 +50,7 @@ class PostTriangularRewiring(PathPostProcessor):
     """
 
     name = "PTR"
+    lazy_input_check = True
 
     def _process_points(self, xy, stats):
         keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats)

@@ -85,9 +85,13 @@ def hostile_cases(draw):
                 undamaged=all(kind == "none" for kind in kinds))
 
 
+# Documented to take clearance 0 only: the taut string, and TautDropIn (its tests are si.isValid's).
+ZERO_CLEARANCE_ONLY = ("HomotopicShortestPath", "TautDropIn")
+
+
 def supported_clearances(name):
-    """The valid clearances of CLEARANCES for a post-processor (HomotopicShortestPath documents 0 only)."""
-    return (0.0,) if name == "HomotopicShortestPath" else (0.0, 0.5, 2.0)
+    """The valid clearances of CLEARANCES for a post-processor (those of ZERO_CLEARANCE_ONLY: 0 only)."""
+    return (0.0,) if name in ZERO_CLEARANCE_ONLY else (0.0, 0.5, 2.0)
 
 
 def damage(xy, kind, rng, world):
@@ -160,7 +164,7 @@ def is_subsequence(part, whole):
 
 def must_be_processed(case):
     """A case its post-processor may not refuse: the valid walk as drawn, in the exact polygon space, a
-    clearance it supports (HomotopicShortestPath documents clearance 0 only), any check_input."""
+    clearance it supports (see ZERO_CLEARANCE_ONLY), any check_input."""
     return case["undamaged"] and case["space"] == "polygon" and case["clearance"] in supported_clearances(case["name"])
 
 

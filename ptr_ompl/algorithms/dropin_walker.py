@@ -1,0 +1,129 @@
+"""The drop-in algorithm's motion tests: OMPL's discrete validator's walk, state for state, with a cache and a budget.
+
+:class:`DiscreteWalker` tests a motion ``a -> b`` as OMPL's
+``DiscreteMotionValidator`` does (``b`` first, then the ``nd - 1`` interior
+states ``interpolate(a, b, j / nd)`` in bisection order, stopping at the
+first invalid one), on the very same states, caching every answer by the
+state's ``key``; :class:`Budget` stops a search after ``max_checks``
+validity calls or ``max_time`` seconds (:class:`BudgetExhausted`);
+:class:`DropInStats` counts. Used by :mod:`ptr_ompl.algorithms.taut_dropin`.
+Nothing here knows about OMPL.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass
+
+__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker"]
+
+
+class BudgetExhausted(Exception):
+    """Raised inside the search when max_checks or max_time is reached."""
+
+
+@dataclass
+class DropInStats:
+    """What one call did: validity calls, motion tests (free / blocked), cache hits, sweeps."""
+
+    calls: int = 0
+    motions: int = 0
+    blocked: int = 0
+    cache_hits: int = 0
+    sweeps: int = 0
+    cuts: int = 0
+    fallback: bool = False
+    stopped: str = ""
+
+
+class Budget:
+    """``max_checks`` validity calls and ``max_time`` seconds; None means unlimited."""
+
+    def __init__(self, max_checks=None, max_time=None):
+        self.max_checks = max_checks
+        self.deadline = None if max_time is None else time.perf_counter() + max_time
+        self.enforced = True
+
+    def check(self, stats):
+        if not self.enforced:
+            return
+        if self.max_checks is not None and stats.calls >= self.max_checks:
+            raise BudgetExhausted("max_checks")
+        if self.deadline is not None and time.perf_counter() >= self.deadline:
+            raise BudgetExhausted("max_time")
+
+
+def bisection_order(nd):
+    """The interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (queue of halves)."""
+    order = []
+    if nd < 2:
+        return order
+    queue = [(1, nd - 1)]
+    head = 0
+    while head < len(queue):
+        lo, hi = queue[head]
+        head += 1
+        mid = (lo + hi) // 2
+        order.append(mid)
+        if lo < mid:
+            queue.append((lo, mid - 1))
+        if hi > mid:
+            queue.append((mid + 1, hi))
+    return order
+
+
+class DiscreteWalker:
+    """Motion tests on the discrete validator's own states, with cached state answers and a budget."""
+
+    def __init__(self, is_valid, interpolate, segment_count, key=None, *, stats=None, budget=None, refine=1,
+                 check_motion=None):
+        self._is_valid = is_valid
+        self.interpolate = interpolate
+        self.segment_count = segment_count
+        self.key = key
+        self.cache = {}
+        self.stats = stats if stats is not None else DropInStats()
+        self.budget = budget if budget is not None else Budget()
+        self.refine = int(refine)
+        self.check_motion = check_motion
+        self._orders = {}
+
+    def valid(self, x):
+        k = self.key(x) if self.key is not None else None
+        if k is not None:
+            hit = self.cache.get(k)
+            if hit is not None:
+                self.stats.cache_hits += 1
+                return hit
+        self.budget.check(self.stats)
+        self.stats.calls += 1
+        answer = bool(self._is_valid(x))
+        if k is not None:
+            self.cache[k] = answer
+        return answer
+
+    def motion(self, a, b, *, refine=None):
+        """``(free, t)``: whether ``a -> b`` passes (``a`` assumed valid); ``t`` the fraction of the blocked state.
+
+        With ``refine`` k > 1 the motion is tested on ``k * nd`` pieces (and so
+        also on the validator's own ``nd`` states when k is an integer).
+        """
+        self.stats.motions += 1
+        if not self.valid(b):
+            self.stats.blocked += 1
+            return False, 1.0
+        k = self.refine if refine is None else int(refine)
+        nd = int(self.segment_count(a, b)) * k
+        order = self._orders.get(nd)
+        if order is None:
+            order = bisection_order(nd)
+            if len(self._orders) < 256:
+                self._orders[nd] = order
+        for j in order:
+            if not self.valid(self.interpolate(a, b, j / nd)):
+                self.stats.blocked += 1
+                return False, j / nd
+        if self.check_motion is not None and not self.check_motion(a, b):
+            self.stats.blocked += 1
+            return False, 0.5
+        return True, None

@@ -1,0 +1,431 @@
+"""A drop-in post-processor's algorithm: cheap in validity-checker calls, safe at the checker's resolution.
+
+Nothing here knows about OMPL. The caller supplies, for opaque states:
+
+* ``is_valid(x)``: the user's state validity checker (the only thing that costs);
+* ``interpolate(a, b, t)``: a new state on the space's geodesic from ``a`` to ``b``;
+* ``distance(a, b)``: the space's metric;
+* ``segment_count(a, b)``: how many pieces a discrete motion validator cuts
+  ``a -> b`` into (OMPL's ``space.validSegmentCount``);
+* ``key(x)``: a hashable key of a state's coordinates (or None: no cache).
+
+A motion ``a -> b`` is tested as OMPL's ``DiscreteMotionValidator`` tests it
+(``b`` first, then the ``nd - 1`` interior states ``interpolate(a, b, j / nd)``
+in bisection order, stopping at the first invalid one), on the very same
+states, so a motion this module accepts is one ``si.checkMotion`` accepts.
+Answers are cached by ``key``. A blocked motion usually costs a few calls;
+a free one costs ``nd``: the algorithm is shaped around that.
+
+The algorithm (:func:`taut_dropin`):
+
+0. **Grid states.** Every path segment lies on a tested motion ``x -> y``
+   cut into ``n = segment_count(x, y)`` pieces, and its end states are grid
+   states ``interpolate(x, y, i / n)`` of it. A piece between grid states
+   ``i0 < i1`` has ``validSegmentCount == i1 - i0`` (pieces are no longer
+   than the validator's step), so OMPL tests it on the motion's own states:
+   checking it again is a cache hit, and cutting a path at grid states never
+   creates an untested motion.
+1. **Greedy galloping shortcuts** over the input's states and the grid
+   states of its motions (every ``dense`` pieces). Every input state is
+   tested first (one call each); input motions are tested only as far as the
+   output keeps them (lazy validation). From an anchor ``a`` the jumps to
+   ``a + 2, a + 4, a + 8, ...`` are tested until one is blocked, then
+   ``jump_bisections`` rounds of bisection; then *far probes* (``a + 2g, a +
+   4g, ...`` and the last state, farthest first: blocked ones cost a few
+   calls, a free one jumps to the other side of an obstacle). A jump limited
+   by a blocked one right past it is backed off ``margin`` states.
+2. **Corner cutting with a margin.** At every interior vertex ``v`` (legs
+   to ``a`` and ``b``) the corner is cut by the motion between the grid
+   states ``k`` pieces from ``v`` on both legs; the largest ``k`` first (it
+   merges ``v`` away; accepted only if the same cut continued ``margin``
+   pieces further out, into the neighbouring segments, is free too), else
+   ``k`` is bisected and the largest free ``k`` backed off by ``margin``
+   pieces. Only that short motion is tested, never the legs. ``max_sweeps``
+   sweeps at most, fewer when one gains less than ``tolerance``.
+3. **Safety test.** Every motion the path takes from steps 1-2 must also
+   pass a walk on ``safety`` times as many states (the validator's own
+   states among them); otherwise the jump or cut backs off further.
+4. **Final gate.** The pieces the path keeps are tested (cache hits, up to
+   rounding); if one fails, the path of step 1 is returned.
+
+Budgets: ``max_checks`` (validity-checker calls) and ``max_time`` (seconds)
+stop the search (in step 1: the input is returned unchanged; later: the
+path so far); the final gate still runs, so the result is always valid.
+Colliding input: an invalid input state raises ``ValueError``; a blocked
+input motion that no jump passes over raises ``ValueError``; one that a
+tested jump passes over is dropped and the result is valid.
+"""
+
+from __future__ import annotations
+
+from .dropin_walker import Budget, BudgetExhausted, DiscreteWalker, DropInStats
+
+__all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SWEEPS", "DEFAULT_BISECTIONS",
+           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS"]
+
+DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
+DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
+DEFAULT_MAX_SWEEPS = 3
+DEFAULT_BISECTIONS = 8
+DEFAULT_SAFETY = 3          # accepted motions are also tested on this many times the validator's states
+SAFETY_RETRIES = 3
+FAR_BISECTIONS = 6
+DEFAULT_JUMP_BISECTIONS = 3      # rounds of step 1's bisection between the last free and first blocked jump
+DEFAULT_DENSE = 1            # step 1 also jumps between grid states of the input, every this many
+DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
+
+
+def _length(points, distance):
+    return sum(distance(points[i], points[i + 1]) for i in range(len(points) - 1))
+
+
+def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, far=True, margin=0,
+                     jump_bisections=None):
+    """Step 1: galloping greedy jumps over the input states; ``checked`` collects tested (i, j) pairs.
+
+    Returns the kept indices. Raises ValueError on a blocked input segment the
+    result would need (the input collides there and nothing jumps over it).
+    """
+    n = len(points)
+    kept = [0]
+    a = 0
+    while a < n - 1:
+        blocked = set()
+
+        def free_to(j, a=a, blocked=blocked):
+            ok = walker.motion(points[a], points[j])[0]
+            if not ok:
+                blocked.add(j)
+            return ok
+
+        best = None                      # farthest index known reachable from a
+        step = 2
+        lo_free = a + 1                  # not yet tested: a + 1 is reachable only if its segment is free
+        hi_blocked = None
+        j = a + step
+        while True:
+            j = min(j, n - 1)
+            if j <= a + 1:
+                break
+            if free_to(j):
+                best = j
+                lo_free = j
+                if j == n - 1:
+                    break
+                step *= 2
+                j = a + step
+            else:
+                hi_blocked = j
+                break
+        if best is not None and hi_blocked is not None:
+            lo, hi = lo_free, hi_blocked
+            rounds = 0
+            while hi - lo > 1 and (jump_bisections is None or rounds < jump_bisections):
+                rounds += 1
+                mid = (lo + hi) // 2
+                if free_to(mid):
+                    lo = best = mid
+                else:
+                    hi = mid
+        if far and hi_blocked is not None:
+            # Far probes past the first blocked jump, farthest first: blocked ones cost a few calls, and a
+            # free one jumps to the other side of an obstacle (a shorter homotopy class, often).
+            probes, gap = [], 2 * (hi_blocked - a)
+            while a + gap < n - 1:
+                probes.append(a + gap)
+                gap *= 2
+            probes.append(n - 1)
+            upper = None
+            for j in reversed(probes):
+                if free_to(j):
+                    lo, hi = j, upper
+                    best = j
+                    if hi is not None:
+                        for _ in range(FAR_BISECTIONS):
+                            if hi - lo <= 1:
+                                break
+                            mid = (lo + hi) // 2
+                            if free_to(mid):
+                                lo = best = mid
+                            else:
+                                hi = mid
+                    break
+                upper = j
+        # A jump limited by a blocked one just past it grazes what blocked that one: back off `margin`
+        # states (when that jump is free too), then pass the finer safety test, backing off until one does.
+        if margin and best is not None and best > a + 1 and any(best + d in blocked for d in range(1, margin + 1)):
+            back = best - margin
+            if back <= a + 1:
+                best = None
+            elif free_to(back):
+                best = back
+        while best is not None and best > a + 1 and safety > 1 and not walker.motion(points[a], points[best],
+                                                                                       refine=safety)[0]:
+            best -= 1
+            while best > a + 1 and not free_to(best):
+                best -= 1
+        if best is None or best == a + 1:
+            if adjacent_known:
+                best = a + 1
+                kept.append(best)
+                a = best
+                continue
+            free, _ = walker.motion(points[a], points[a + 1])
+            if not free:
+                raise ValueError(f"segment {a} -> {a + 1} of the input is blocked and no jump passes over it")
+            best = a + 1
+        checked.add((a, best))
+        kept.append(best)
+        a = best
+    return kept
+
+
+class _Segment:
+    """A path segment lying on a tested motion ``x -> y`` (``n`` pieces): from grid index ``i0`` to ``i1``.
+
+    ``x``, ``y`` are the tested motion's end states; the segment's own end
+    states are its grid states ``interpolate(x, y, i / n)`` (the objects are
+    passed in, never recomputed). A piece of a tested motion cut at its grid
+    states is tested by OMPL's validator on (up to rounding) the same states
+    the motion's test used: its ``validSegmentCount`` is ``i1 - i0``.
+    """
+
+    __slots__ = ("x", "y", "n", "i0", "i1", "origin")
+
+    def __init__(self, x, y, n, i0, i1, origin="shortcut"):
+        self.x, self.y, self.n, self.i0, self.i1, self.origin = x, y, n, i0, i1, origin
+
+    @property
+    def whole(self):
+        return self.i0 == 0 and self.i1 == self.n
+
+
+def _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety, outer):
+    """Step 2 at one vertex: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from ``v`` along its legs.
+
+    ``left`` carries ``a -> v`` and ``right`` ``v -> b``. The largest ``k``
+    (which merges ``v`` away) is tried first, then ``k`` is bisected; the
+    accepted ``k`` is backed off by ``margin`` grid steps when the cut was
+    limited by a blocked one, and re-tested.
+    """
+    kmax = min(left.i1 - left.i0, right.i1 - right.i0)
+    if kmax < 1:
+        return None
+
+    def points(k):
+        p = a if k == left.i1 - left.i0 else interpolate(left.x, left.y, (left.i1 - k) / left.n)
+        q = b if k == right.i1 - right.i0 else interpolate(right.x, right.y, (right.i0 + k) / right.n)
+        return p, q
+
+    def test(k):
+        p, q = points(k)
+        free = walker.valid(p) and walker.valid(q) and walker.motion(p, q)[0]
+        return p, q, free
+
+    p, q, free = test(kmax)
+    lo, hi = 0, kmax
+    found = None
+    if free:
+        # A merge has no blocked cut beyond it to back off from: probe the line `margin` grid
+        # steps further out (into the neighbouring segments) and merge only if it is free too.
+        probe = outer(int(margin)) if margin else None
+        if probe is None or (walker.valid(probe[0]) and walker.valid(probe[1])
+                             and walker.motion(probe[0], probe[1])[0]):
+            if safety == 1 or walker.motion(p, q, refine=safety)[0]:
+                return kmax, p, q
+        lo, hi, found = kmax, kmax + int(margin), (kmax, p, q)
+    rounds = 0
+    while hi - lo > 1 and rounds < bisections:
+        rounds += 1
+        mid = (lo + hi) // 2
+        p, q, free = test(mid)
+        if free:
+            lo, found = mid, (mid, p, q)
+        else:
+            hi = mid
+    if found is None:
+        return None
+    k = lo - int(margin)
+    for k in range(k, max(0, k - SAFETY_RETRIES), -1):
+        p, q = points(k)
+        if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
+            return k, p, q
+    return None
+
+
+def _outer_probe(path, segs, i, m, interpolate):
+    """The merge at ``path[i]`` continued ``m`` grid steps past ``path[i - 1]`` and ``path[i + 1]``.
+
+    On the shorter leg the end moves back along the segment before (after) it;
+    on the longer leg further along that leg. None when the merge ends at the
+    path's start or goal (there is nothing beyond it to probe).
+    """
+    left, right = segs[i - 1], segs[i]
+    kl, kr = left.i1 - left.i0, right.i1 - right.i0
+    k = min(kl, kr)
+
+    def beyond_left():
+        if kl > k:
+            j = left.i1 - k - m
+            if j >= left.i0:
+                return interpolate(left.x, left.y, j / left.n)
+            m2 = left.i0 - j
+        else:
+            m2 = m
+        if i - 2 < 0:
+            return None
+        s = segs[i - 2]
+        return interpolate(s.x, s.y, max(s.i0, s.i1 - m2) / s.n)
+
+    def beyond_right():
+        if kr > k:
+            j = right.i0 + k + m
+            if j <= right.i1:
+                return interpolate(right.x, right.y, j / right.n)
+            m2 = j - right.i1
+        else:
+            m2 = m
+        if i + 1 >= len(segs):
+            return None
+        s = segs[i + 1]
+        return interpolate(s.x, s.y, min(s.i1, s.i0 + m2) / s.n)
+
+    p, q = beyond_left(), beyond_right()
+    if p is None or q is None:
+        return None
+    return p, q
+
+
+def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety, margin, *,
+                    adjacent_known, jump_bisections=None):
+    """Greedy galloping shortcuts over ``path``'s states and its segments' grid states every ``dense`` pieces.
+
+    Returns the new ``(path, segs)``; a jump between neighbouring candidates
+    is a piece of the segment both lie on, a longer one a new tested motion.
+    """
+    cand, where = [], []                         # where[u] = (segment index, grid index)
+    for k, seg in enumerate(segs):
+        cand.append(path[k])
+        where.append((k, seg.i0))
+        if dense:
+            for j in range(seg.i0 + dense, seg.i1, dense):
+                cand.append(interpolate(seg.x, seg.y, j / seg.n))
+                where.append((k, j))
+    cand.append(path[-1])
+    where.append((len(segs), None))
+    kept = _greedy_shortcut(cand, walker, distance, set(), safety, adjacent_known=adjacent_known, margin=margin,
+                            jump_bisections=jump_bisections)
+    new_path, new_segs = [cand[kept[0]]], []
+    for u, w in zip(kept[:-1], kept[1:]):
+        (k, j), (k2, j2) = where[u], where[w]
+        if w == u + 1:                           # a piece of segment k
+            seg = segs[k]
+            new_segs.append(_Segment(seg.x, seg.y, seg.n, j, j2 if k2 == k else seg.i1, seg.origin))
+        else:
+            n_uw = max(1, int(segment_count(cand[u], cand[w])))
+            new_segs.append(_Segment(cand[u], cand[w], n_uw, 0, n_uw))
+        new_path.append(cand[w])
+    return new_path, new_segs
+
+
+def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=None,
+                margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS,
+                bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
+                rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
+                check_motion=None, stats=None):
+    """Shorten a valid path cheaply in validity calls; return the new list of states.
+
+    ``points`` are the input states (start and goal are returned as the same
+    objects). ``margin`` is in grid pieces (about one validator step each);
+    ``safety`` the refinement of the extra walk on accepted motions (1: none);
+    ``check_motion(a, b)``, when given, must also accept every motion (a
+    non-discrete motion validator). See the module docstring for the steps,
+    budgets and what a colliding input gets (``ValueError``, or dropped).
+    ``stats`` (a :class:`DropInStats`) is filled in.
+    """
+    stats = stats if stats is not None else DropInStats()
+    budget = Budget(max_checks, max_time)
+    walker = DiscreteWalker(is_valid, interpolate, segment_count, key, stats=stats, budget=budget,
+                            check_motion=check_motion)
+    points = list(points)
+    n = len(points)
+    if n < 3:
+        return points
+    budget.enforced = False                      # the input states are tested whatever the budget
+    for i, x in enumerate(points):
+        if not walker.valid(x):
+            raise ValueError(f"state {i} of the input path is invalid")
+    budget.enforced = True
+    input_length = _length(points, distance)
+    # Step 1 runs over the input's states and, with `dense`, the grid states of its motions every
+    # `dense` pieces; a jump between neighbours there is a piece of an input motion.
+    n0 = [max(1, int(segment_count(points[s], points[s + 1]))) for s in range(n - 1)]
+    segs = [_Segment(points[s], points[s + 1], n0[s], 0, n0[s]) for s in range(n - 1)]
+    path = list(points)
+    try:
+        path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
+                                     margin, adjacent_known=False, jump_bisections=jump_bisections)
+    except BudgetExhausted as stop:
+        stats.stopped = str(stop)
+        return points                            # the input, unchanged (nothing verified beyond its states)
+    base = list(path)
+    if _length(base, distance) > input_length:   # cannot happen (jumps are straight); kept as a guard
+        raise AssertionError("step 1 lengthened the path")
+    current = _length(base, distance)
+    try:
+        for round_ in range(rounds):
+            if round_:
+                # shortcuts over the tightened path's states can leave its homotopy class for a shorter one
+                path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense,
+                                             safety, margin, adjacent_known=True, jump_bisections=jump_bisections)
+                current = _length(path, distance)
+            for _ in range(max_sweeps):
+                stats.sweeps += 1
+                before = current
+                i = 1
+                while i < len(path) - 1:
+                    a, v, b = path[i - 1], path[i], path[i + 1]
+                    left, right = segs[i - 1], segs[i]
+                    cut = _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety,
+                               lambda m, i=i: _outer_probe(path, segs, i, m, interpolate))
+                    if cut is None:
+                        i += 1
+                        continue
+                    k, p, q = cut
+                    gain = distance(a, v) + distance(v, b) - distance(a, p) - distance(p, q) - distance(q, b)
+                    if gain <= 1e-12 * current:
+                        i += 1
+                        continue
+                    stats.cuts += 1
+                    n_pq = max(1, int(segment_count(p, q)))
+                    mid = _Segment(p, q, n_pq, 0, n_pq, 'merge' if k == min(left.i1 - left.i0, right.i1 - right.i0) else 'cut')
+                    new_states, new_segs = [], []
+                    if p is not a:
+                        new_states.append(p)
+                        new_segs.append(_Segment(left.x, left.y, left.n, left.i0, left.i1 - k, left.origin))
+                    new_segs.append(mid)
+                    if q is not b:
+                        new_states.append(q)
+                        new_segs.append(_Segment(right.x, right.y, right.n, right.i0 + k, right.i1, right.origin))
+                    path[i:i + 1] = new_states
+                    segs[i - 1:i + 1] = new_segs
+                    current -= gain
+                    i += max(1, len(new_states))
+                if before - current <= tolerance * before:
+                    break
+    except BudgetExhausted as stop:
+        stats.stopped = str(stop)
+    # Step 3: the final gate on the pieces (mostly cache hits; the budget no longer applies).
+    budget.enforced = False
+    for k in range(len(path) - 1):
+        if not segs[k].whole:
+            x = path[k + 1]
+            if not (walker.valid(x) and walker.motion(path[k], x)[0]):
+                stats.fallback = True
+                return base
+    out = list(path)
+    stats.segments = segs
+    if _length(out, distance) > _length(base, distance):
+        return base
+    out[0], out[-1] = points[0], points[-1]
+    return out

@@ -1,0 +1,156 @@
+""":class:`TautDropIn`: the drop-in post-processor of :mod:`ptr_ompl.algorithms.taut_dropin` for any ``si``.
+
+It only calls ``si.isValid`` (through a cache), the space's ``interpolate``,
+``validSegmentCount`` and ``si.distance``: it reproduces OMPL's
+``DiscreteMotionValidator`` tests state for state, so it is meant for the
+user who has nothing but a ``StateValidityChecker`` behind OMPL's default
+motion validator (the drop-in case). It always goes through ``si``, also on
+a polygon map.
+"""
+
+from __future__ import annotations
+
+from ompl import base as ob
+
+from ..adapters import check_path_states
+from ..algorithms import RewireStats
+from ..algorithms.dropin_walker import DropInStats
+from ..algorithms.taut_dropin import (
+    DEFAULT_BISECTIONS,
+    DEFAULT_DENSE,
+    DEFAULT_JUMP_BISECTIONS,
+    DEFAULT_MARGIN,
+    DEFAULT_MAX_SWEEPS,
+    DEFAULT_ROUNDS,
+    DEFAULT_SAFETY,
+    DEFAULT_TOLERANCE,
+    taut_dropin,
+)
+from ..errors import ParameterError, PathError, StateSpaceError
+from .base import PathPostProcessor, register_post_processor
+
+__all__ = ["TautDropIn", "state_key"]
+
+
+def state_key(si):
+    """A function giving a hashable tuple of a state's coordinates (RealVector, SE(2)), or None."""
+    space = si.getStateSpace()
+    if isinstance(space, ob.RealVectorStateSpace):
+        dim = space.getDimension()
+        return lambda s: tuple(round(s[k], 9) for k in range(dim))
+    if isinstance(space, ob.SE2StateSpace):
+        return lambda s: (round(s.getX(), 9), round(s.getY(), 9), round(s.getYaw(), 9))
+    return None
+
+
+def _check_optional(value, name, *, integer=False, minimum=0.0):
+    if value is None:
+        return None
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
+        raise ParameterError(f"{name} {value!r} must be a {'integer' if integer else 'number'} or None")
+    if not value >= minimum:
+        raise ParameterError(f"{name} {value!r} must be >= {minimum}")
+    return value
+
+
+class TautDropIn(PathPostProcessor):
+    """Greedy galloping shortcuts, then corners cut with a safety margin, all through ``si.isValid``.
+
+    See :mod:`ptr_ompl.algorithms.taut_dropin`. Every motion it accepts is tested on the
+    same states as ``si.checkMotion`` with OMPL's discrete validator, plus
+    (``safety`` > 1) on ``safety`` times as many; with any other motion
+    validator (exact, user-written) ``si.checkMotion`` also has the last word
+    on every motion. Cuts and limited jumps keep ``margin`` grid pieces from
+    the last blocked one. It never returns a longer path and keeps the start
+    and goal states' values exactly. It always goes through ``si``, also on a
+    polygon map (it ignores the polygon fast path).
+
+    Input: every state is tested (a colliding state raises
+    :class:`~ptr_ompl.errors.PathError`); input motions are tested only as
+    far as the output keeps them (lazy validation). A colliding input motion
+    that a tested jump passes over is dropped (the output is valid); one the
+    output needs raises PathError. ``check_input`` is accepted for symmetry
+    and ignored: this validation is always on.
+
+    Keywords: ``margin`` (grid pieces, default 1), ``safety`` (default 3),
+    ``max_sweeps`` (3), ``jump_bisections`` (3), ``dense`` (1), ``rounds``
+    (1), ``max_checks`` (validity calls) and ``max_time`` (seconds): when a
+    budget runs out the search stops, the pieces not yet tested are tested,
+    and the best valid path so far is returned. ``dropin_stats`` holds the
+    calls, motion tests, cache hits, sweeps and cuts of the last call.
+    """
+
+    name = "TautDropIn"
+
+    def __init__(self, si, *, clearance=0.0, check_input=True, margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE,
+                 max_sweeps=DEFAULT_MAX_SWEEPS, bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None,
+                 safety=None, rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE,
+                 jump_bisections=DEFAULT_JUMP_BISECTIONS):
+        super().__init__(si, clearance=clearance, check_input=check_input)
+        if self.clearance > 0.0:
+            # on a polygon map the base class would accept it, but every test here is si.isValid's
+            raise StateSpaceError(f"clearance {self.clearance:g}: TautDropIn tests states with si.isValid only; "
+                                  "put the clearance in the validity checker")
+        self.margin = _check_optional(margin, "margin")
+        self.tolerance = _check_optional(tolerance, "tolerance")
+        self.max_sweeps = _check_optional(max_sweeps, "max_sweeps", integer=True)
+        self.bisections = _check_optional(bisections, "bisections", integer=True)
+        self.max_checks = _check_optional(max_checks, "max_checks", integer=True)
+        self.max_time = _check_optional(max_time, "max_time")
+        self.safety = DEFAULT_SAFETY if safety is None else _check_optional(safety, "safety", integer=True, minimum=1)
+        self.rounds = _check_optional(rounds, "rounds", integer=True, minimum=1)
+        self.dense = _check_optional(dense, "dense", integer=True, minimum=1)
+        self.jump_bisections = _check_optional(jump_bisections, "jump_bisections", integer=True)
+        self.dropin_stats = DropInStats()
+
+    def rewire(self, path):
+        """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
+        from ompl import geometric as og
+        stats = RewireStats()
+        self.last_stats = stats
+        if not isinstance(path, og.PathGeometric):
+            raise PathError(f"the path is a {type(path).__name__}, not an og.PathGeometric")
+        n = path.getStateCount()
+        if n < 2:
+            raise PathError(f"the path has {n} state(s); a path needs at least a start and a goal")
+        si = self.si
+        check_path_states(si, path)
+        states = [si.cloneState(s) for s in path.getStates()]    # owned copies: no views into the path
+        space = si.getStateSpace()
+
+        def interpolate(a, b, t):
+            out = si.allocState()
+            space.interpolate(a, b, float(t), out)
+            return out
+
+        dstats = DropInStats()
+        self.dropin_stats = dstats
+        if n == 2:
+            for i, s in enumerate(states):
+                if not si.isValid(s):
+                    raise PathError(f"state {i} of the input path is invalid")
+            return False
+        # OMPL's DiscreteMotionValidator (the default) is reproduced state for state; any other motion
+        # validator (exact, user-written) also has the last word on every motion accepted.
+        custom = type(si.getMotionValidator()) is not ob.MotionValidator
+        try:
+            out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
+                              key=state_key(si), margin=self.margin,
+                              tolerance=self.tolerance, max_sweeps=self.max_sweeps, bisections=self.bisections,
+                              max_checks=self.max_checks, max_time=self.max_time, safety=self.safety, rounds=self.rounds,
+                              dense=self.dense, jump_bisections=self.jump_bisections, stats=dstats,
+                              check_motion=si.checkMotion if custom else None)
+        except ValueError as error:
+            raise PathError(f"{error}; post-processors only shorten valid paths") from None
+        stats.checks = dstats.motions
+        stats.calls = dstats.calls
+        stats.passes = dstats.sweeps
+        if len(out) == len(states) and all(a is b for a, b in zip(out, states)):
+            return False
+        new_path = og.PathGeometric(si, list(out))
+        del out, states
+        path.assign(new_path)
+        return True
+
+
+register_post_processor("TautDropIn", TautDropIn)

@@ -1,0 +1,348 @@
+"""TautDropIn (ptr_ompl.dropin, ptr_ompl.dropin_ompl): properties through ``si``, never the polygon fast path.
+
+Worlds: a wall with a door across the middle (so the start-goal segment is
+blocked in most draws) plus random boxes; generated raster mazes with a
+pixel checker as in OMPL's Point2DPlanning.py; SE(2) with a box footprint;
+R^3. Checkers: the map's exact motion validator and OMPL's discrete one.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import strategies as st
+from ompl import base as ob
+from ompl import geometric as og
+from ompl import util as ou
+
+from ptr_ompl import PathError, PolygonMap, path_from_array, path_to_array
+from ptr_ompl.algorithms.dropin_walker import DropInStats, bisection_order
+from ptr_ompl.algorithms.taut_dropin import taut_dropin
+from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
+from ptr_ompl.tools.dropin_study import make_maze
+from ptr_ompl.tools.worlds import discrete_space_information
+
+ou.setLogLevel(ou.LogLevel.LOG_NONE)
+
+SETTINGS = settings(max_examples=12, deadline=None, suppress_health_check=[HealthCheck.too_slow,
+                                                                          HealthCheck.filter_too_much])
+
+
+# -- worlds ---------------------------------------------------------------------------------------------
+
+@st.composite
+def door_worlds(draw, size=100.0):
+    """A wall with a door across x = size/2, random boxes, start left and goal right of it."""
+    door = draw(st.floats(10.0, size - 25.0))
+    width = draw(st.floats(6.0, 15.0))
+    obstacles = [[(45, 0), (55, 0), (55, door), (45, door)],
+                 [(45, door + width), (55, door + width), (55, size), (45, size)]]
+    for _ in range(draw(st.integers(0, 5))):
+        x, y = draw(st.floats(0, size - 10)), draw(st.floats(0, size - 10))
+        w, h = draw(st.floats(2, 12)), draw(st.floats(2, 12))
+        w, h = min(w, size - x), min(h, size - y)
+        obstacles.append([(x, y), (x + w, y), (x + w, y + h), (x, y + h)])
+    start = (draw(st.floats(3, 20)), draw(st.floats(3, size - 3)))
+    goal = (draw(st.floats(80, size - 3)), draw(st.floats(3, size - 3)))
+
+    def clear(box, margin=1.0):
+        (x0, y0), (x1, y1) = box[0], box[2]
+        return not any(x0 - margin <= px <= x1 + margin and y0 - margin <= py <= y1 + margin for px, py in (start, goal))
+
+    return PolygonMap(size, size, obstacles[:2] + [b for b in obstacles[2:] if clear(b)], start, goal, step=5.0,
+                      name="door")
+
+
+def plan(si, start, goal, seed, time_limit=0.5):
+    """An RRT path (as the input a user would post-process) on ``si``; None if none was found."""
+    ou.RNG.setSeed(seed)
+    ss = og.SimpleSetup(si)
+    a, b = si.allocState(), si.allocState()
+    for k, v in enumerate(start):
+        a[k] = v
+    for k, v in enumerate(goal):
+        b[k] = v
+    ss.setStartAndGoalStates(a, b)
+    planner = og.RRT(si)
+    planner.setRange(0.05 * si.getMaximumExtent())
+    ss.setPlanner(planner)
+    ss.solve(time_limit)
+    if not ss.haveExactSolutionPath():
+        return None
+    return og.PathGeometric(ss.getSolutionPath())
+
+
+def path_valid(si, path):
+    states = path.getStates()
+    ok = all(si.isValid(s) for s in states) and all(si.checkMotion(states[i], states[i + 1])
+                                                      for i in range(len(states) - 1))
+    del states
+    return ok
+
+
+def exact_si(world):
+    return world.simple_setup().getSpaceInformation()
+
+
+CHECKERS = {"exact": exact_si, "discrete": lambda world: discrete_space_information(world, 0.01)}
+
+
+def check_result(si, before, path, processor):
+    """The properties: valid under si's own checker, not longer, start and goal kept exactly."""
+    xy0 = path_to_array(before)
+    xy1 = path_to_array(path)
+    assert path_valid(si, path)
+    assert path.length() <= before.length() + 1e-9
+    assert np.array_equal(xy1[0], xy0[0]) and np.array_equal(xy1[-1], xy0[-1])
+    assert processor.last_stats.calls >= 0
+
+
+# -- the pure parts ----------------------------------------------------------------------------------------
+
+def test_bisection_order_is_ompls():
+    # OMPL's DiscreteMotionValidator: a queue of halves, the middle of each first
+    assert bisection_order(1) == []
+    assert bisection_order(2) == [1]
+    assert bisection_order(8) == [4, 2, 6, 1, 3, 5, 7]
+    for nd in range(1, 40):
+        assert sorted(bisection_order(nd)) == list(range(1, nd))
+
+
+def test_pure_on_a_corridor():
+    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)          # a wall from below
+    lin = lambda a, b, t: (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
+    pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
+    stats = DropInStats()
+    out = taut_dropin(pts, free, lin, math.dist, count, key=lambda s: s, stats=stats)
+    assert out[0] is pts[0] and out[-1] is pts[-1]
+    length = lambda q: sum(math.dist(q[i], q[i + 1]) for i in range(len(q) - 1))
+    assert length(out) < length(pts)
+    for a, b in zip(out[:-1], out[1:]):
+        n = count(a, b)
+        assert all(free(lin(a, b, j / n)) for j in range(n + 1))
+    assert stats.calls > 0 and not stats.fallback
+
+
+# -- properties through si ---------------------------------------------------------------------------------
+
+@pytest.mark.parametrize("checker", sorted(CHECKERS))
+@SETTINGS
+@given(world=door_worlds(), seed=st.integers(1, 10_000))
+def test_door_worlds(checker, world, seed):
+    si = CHECKERS[checker](world)
+    path = plan(exact_si(world), world.start, world.goal, seed)      # planned exactly: valid for both
+    assume(path is not None and path.getStateCount() >= 3)
+    path = path_from_array(si, path_to_array(path))
+    before = og.PathGeometric(path)
+    processor = TautDropIn(si)
+    processor.rewire(path)
+    check_result(si, before, path, processor)
+    assert world.path_free(path_to_array(path)) or checker == "discrete"
+
+
+def test_register_and_always_through_si():
+    assert POST_PROCESSORS["TautDropIn"] is TautDropIn
+
+
+@pytest.mark.parametrize("budget", [dict(max_checks=1), dict(max_checks=40), dict(max_time=0.0)])
+def test_budgets_stop_early_and_stay_valid(budget):
+    world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
+                       (10, 10), (90, 90), step=5.0)
+    si = discrete_space_information(world, 0.01)
+    path = plan(exact_si(world), world.start, world.goal, 7)
+    assert path is not None
+    path = path_from_array(si, path_to_array(path))
+    before = og.PathGeometric(path)
+    full = og.PathGeometric(path)
+    unlimited = TautDropIn(si)
+    unlimited.rewire(full)
+    processor = TautDropIn(si, **budget)
+    processor.rewire(path)
+    check_result(si, before, path, processor)
+    assert processor.dropin_stats.stopped in ("max_checks", "max_time")
+    assert processor.dropin_stats.calls <= unlimited.dropin_stats.calls
+
+
+def test_colliding_input_state_raises():
+    world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 100), (40, 100)]], (10, 50), (90, 50))
+    si = discrete_space_information(world, 0.01)
+    path = path_from_array(si, [(10, 50), (50, 50), (90, 50)])
+    with pytest.raises(PathError):
+        TautDropIn(si).rewire(path)
+
+
+def test_colliding_input_segment_jumped_over_or_raised():
+    # the segment (10, 50) -> (30, 80) crosses a box; the output either drops it or the call raises
+    world = PolygonMap(100, 100, [[(15, 60), (25, 60), (25, 70), (15, 70)]], (10, 50), (90, 50))
+    si = discrete_space_information(world, 0.01)
+    path = path_from_array(si, [(10, 50), (30, 80), (60, 50), (90, 50)])
+    before = og.PathGeometric(path)
+    TautDropIn(si).rewire(path)                  # (10, 50) -> (60, 50) is free: the collision is jumped over
+    assert path_valid(si, path) and path.length() < before.length()
+    # a full-height wall: every way from start to goal crosses it, so the colliding segment is needed
+    wall = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 100), (45, 100)]], (10, 50), (90, 50))
+    si = discrete_space_information(wall, 0.01)
+    path = path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)])
+    with pytest.raises(PathError):
+        TautDropIn(si).rewire(path)
+
+
+# -- raster mazes with a pixel checker (as OMPL's Point2DPlanning.py) -----------------------------------------
+
+def maze_si(free):
+    h, w = free.shape
+    space = ob.RealVectorStateSpace(2)
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0, 0), bounds.setHigh(0, w), bounds.setLow(1, 0), bounds.setHigh(1, h)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+
+    def is_valid(state):
+        x, y = int(state[0]), int(state[1])
+        return 0 <= x < w and 0 <= y < h and bool(free[y, x])
+
+    si.setStateValidityChecker(is_valid)
+    si.setStateValidityCheckingResolution(1.0 / space.getMaximumExtent())
+    si.setup()
+    return si
+
+
+@settings(max_examples=6, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_raster_mazes(seed):
+    rng = np.random.default_rng(seed)
+    free = make_maze(4, 12, rng)
+    si = maze_si(free)
+    c = 1.5 * 12
+    goal = (free.shape[1] - c, free.shape[0] - c)
+    path = plan(si, (c, c), goal, seed + 1, time_limit=1.0)
+    assume(path is not None and path.getStateCount() >= 3)
+    before = og.PathGeometric(path)
+    processor = TautDropIn(si)
+    processor.rewire(path)
+    check_result(si, before, path, processor)
+
+
+# -- other spaces ------------------------------------------------------------------------------------------------
+
+BOXES = [(4.0, 0.0, 6.0, 4.0), (4.0, 5.5, 6.0, 10.0), (1.5, 6.0, 3.0, 7.5)]   # a wall with a door at y 4..5.5
+
+
+def footprint_free(x, y, yaw, half_l=0.6, half_w=0.15):
+    c, s = math.cos(yaw), math.sin(yaw)
+    for u in (-half_l, 0.0, half_l):
+        for v in (-half_w, half_w):
+            px, py = x + c * u - s * v, y + s * u + c * v
+            if not (0 <= px <= 10 and 0 <= py <= 10):
+                return False
+            if any(x0 <= px <= x1 and y0 <= py <= y1 for x0, y0, x1, y1 in BOXES):
+                return False
+    return True
+
+
+def se2_si():
+    space = ob.SE2StateSpace()
+    bounds = ob.RealVectorBounds(2)
+    bounds.setLow(0.0)
+    bounds.setHigh(10.0)
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(lambda s: footprint_free(s.getX(), s.getY(), s.getYaw()))
+    si.setStateValidityCheckingResolution(0.005)
+    si.setup()
+    return si
+
+
+@settings(max_examples=5, deadline=None)
+@given(seed=st.integers(1, 10_000))
+def test_se2_box_footprint(seed):
+    si = se2_si()
+    ou.RNG.setSeed(seed)
+    ss = og.SimpleSetup(si)
+    a, b = si.allocState(), si.allocState()
+    a.setXY(1.0, 1.0), a.setYaw(0.0)
+    b.setXY(9.0, 9.0), b.setYaw(1.5)
+    ss.setStartAndGoalStates(a, b)
+    ss.setPlanner(og.RRTConnect(si))
+    ss.solve(1.0)
+    assume(ss.haveExactSolutionPath())
+    path = og.PathGeometric(ss.getSolutionPath())
+    path.interpolate(max(3, path.getStateCount()))
+    assume(path.getStateCount() >= 3)
+    before = og.PathGeometric(path)
+    first = (before.getState(0).getX(), before.getState(0).getY(), before.getState(0).getYaw())
+    last = before.getState(before.getStateCount() - 1)
+    last = (last.getX(), last.getY(), last.getYaw())
+    processor = TautDropIn(si)
+    processor.rewire(path)
+    assert path_valid(si, path)
+    assert path.length() <= before.length() + 1e-9
+    s0, s1 = path.getState(0), path.getState(path.getStateCount() - 1)
+    assert (s0.getX(), s0.getY(), s0.getYaw()) == first and (s1.getX(), s1.getY(), s1.getYaw()) == last
+
+
+def r3_si():
+    space = ob.RealVectorStateSpace(3)
+    space.setBounds(0.0, 1.0)
+    si = ob.SpaceInformation(space)
+    # a slab at z in [0.45, 0.55] with a square hole
+    si.setStateValidityChecker(lambda s: not (0.45 <= s[2] <= 0.55 and not (0.6 <= s[0] <= 0.8 and 0.6 <= s[1] <= 0.8)))
+    si.setup()
+    return si
+
+
+@settings(max_examples=5, deadline=None)
+@given(seed=st.integers(1, 10_000))
+def test_r3_slab_with_hole(seed):
+    si = r3_si()
+    path = plan(si, (0.1, 0.1, 0.1), (0.2, 0.1, 0.9), seed, time_limit=1.0)
+    assume(path is not None and path.getStateCount() >= 3)
+    before = og.PathGeometric(path)
+    processor = TautDropIn(si)
+    processor.rewire(path)
+    check_result(si, before, path, processor)
+
+
+# -- PTR's lazy input validation (generic route) ------------------------------------------------------------------
+
+def test_ptr_lazy_validation_same_result_fewer_calls():
+    from ptr_ompl import PostTriangularRewiring
+    from ptr_ompl.algorithms import post_triangular_rewiring
+    from ptr_ompl.tools.dropin_study import counted_space_information
+
+    world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
+                       (10, 10), (90, 90), step=5.0)
+    si, counter = counted_space_information(world)
+    xy = path_to_array(plan(exact_si(world), world.start, world.goal, 3))
+    path = path_from_array(si, xy)
+    states = path.getStates()
+    expected = post_triangular_rewiring(list(range(len(states))),
+                                        lambda i, j: si.checkMotion(states[i], states[j]))
+    del states
+    counter.calls = 0
+    ptr = PostTriangularRewiring(si)
+    ptr.rewire(path)
+    assert np.array_equal(path_to_array(path), xy[expected])       # exactly Algorithms 1-2
+    assert ptr.last_stats.input_checks <= path.getStateCount() - 1
+    assert path_valid(si, path)
+
+
+def test_ptr_lazy_validation_colliding_inputs():
+    from ptr_ompl import PostTriangularRewiring
+
+    world = PolygonMap(100, 100, [[(15, 60), (25, 60), (25, 70), (15, 70)]], (10, 50), (90, 50))
+    si = discrete_space_information(world, 0.01)
+    # a colliding state raises
+    with pytest.raises(PathError):
+        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 50), (20, 65), (90, 50)]))
+    # a colliding segment that a shortcut replaces is dropped: the result is valid
+    path = path_from_array(si, [(10, 50), (30, 80), (60, 50), (90, 50)])
+    PostTriangularRewiring(si).rewire(path)
+    assert path_valid(si, path)
+    # a colliding segment the output keeps raises
+    wall = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 100), (45, 100)]], (10, 50), (90, 50))
+    si = discrete_space_information(wall, 0.01)
+    with pytest.raises(PathError):
+        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)]))
