@@ -30,13 +30,17 @@ planner's range) defaults to 1/20 of the map's larger side.
 
 Limits: an image above :data:`MAX_PIXELS` pixels is refused from its header,
 before it is decoded (Pillow opens images lazily, so ``size`` is known
-first; its own decompression-bomb check is turned into the same error).
+first; its own decompression-bomb check is turned into the same error). A
+YAML file above :data:`MAX_YAML_BYTES` bytes is refused before it is parsed.
+Values quoted in error messages are abridged (a YAML alias can make a tiny
+file hold a list of billions of shared items).
 """
 
 from __future__ import annotations
 
 import math
 import numbers
+import reprlib
 import warnings
 from pathlib import Path
 
@@ -46,18 +50,34 @@ from ..errors import MapError
 from .polygon_map import PolygonMap
 from .raster import occupancy_to_polygons, world_to_pixel
 
-__all__ = ["MAX_PIXELS", "IMAGE_SUFFIXES", "YAML_SUFFIXES", "load_image_map", "read_ros_yaml",
+__all__ = ["MAX_PIXELS", "MAX_YAML_BYTES", "IMAGE_SUFFIXES", "YAML_SUFFIXES", "load_image_map", "read_ros_yaml",
            "read_image", "polygon_map_from_grid", "image_occupancy", "ros_occupancy", "load_image_source",
            "make_bundled_image_maps"]
 
 #: Largest image accepted, in pixels (width x height): 25 megapixels, a 5000 x 5000 grid.
 MAX_PIXELS = 25_000_000
+#: Largest ROS map YAML accepted, in bytes (map_saver writes about 150). PyYAML's pure-Python
+#: parser takes about 3 s on 64 KiB of flow list, 40 s on 1 MiB: larger files are refused unread.
+MAX_YAML_BYTES = 65_536
 IMAGE_SUFFIXES = (".pgm", ".ppm", ".png")
 YAML_SUFFIXES = (".yaml", ".yml")
 _FORMATS = {".pgm": "PPM", ".ppm": "PPM", ".png": "PNG"}   # Pillow's plugin names
 _MODES = ("1", "L", "LA", "P", "RGB", "RGBA")
 _ROS_FIELDS = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode")
 _ROS_MODES = ("trinary", "scale")
+# Values in messages are shown abridged: a YAML alias ("billion laughs") can make a small file a
+# list of 9**9 shared items, whose full repr would take minutes and gigabytes.
+_REPR = reprlib.Repr()
+_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict, _REPR.maxstring, _REPR.maxother = 2, 4, 4, 4, 60, 60
+_REPR.maxlong = 40
+
+
+def _show(value):
+    """``repr(value)``, abridged (nested, long or huge values are cut with ``...``)."""
+    try:
+        return _REPR.repr(value)
+    except ValueError:                       # an int beyond Python's digit limit for str()
+        return f"<{type(value).__name__} too large to show>"
 
 
 def read_image(path):
@@ -78,7 +98,8 @@ def read_image(path):
             warnings.simplefilter("error", Image.DecompressionBombWarning)
             image = Image.open(path, formats=[_FORMATS[suffix]])
     except (Image.DecompressionBombError, Image.DecompressionBombWarning):
-        raise MapError(f"{path}: the image is larger than {MAX_PIXELS} pixels (ptr_ompl.maps.images.MAX_PIXELS)") from None
+        raise MapError(f"{path}: the image is larger than the limit of {MAX_PIXELS} pixels "
+                       "(ptr_ompl.maps.images.MAX_PIXELS); refused before decoding") from None
     except (OSError, ValueError, SyntaxError) as exc:
         raise MapError(f"{path}: not a readable {suffix[1:].upper()} image ({exc})") from None
     with image:
@@ -122,8 +143,11 @@ def ros_occupancy(pixels, *, negate=False, occupied_thresh=0.65, free_thresh=0.1
 
 def _real(value, what, where):
     if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise MapError(f"{where}: {what} {value!r} must be a number")
-    value = float(value)
+        raise MapError(f"{where}: {what} {_show(value)} must be a number")
+    try:
+        value = float(value)
+    except OverflowError:
+        raise MapError(f"{where}: {what} is too large for a float") from None
     if not math.isfinite(value):
         raise MapError(f"{where}: {what} {value!r} must be finite")
     return value
@@ -135,6 +159,9 @@ def read_ros_yaml(path):
 
     path = Path(path)
     try:
+        if path.is_file() and path.stat().st_size > MAX_YAML_BYTES:
+            raise MapError(f"{path}: the YAML file has {path.stat().st_size} bytes, above the limit of "
+                           f"{MAX_YAML_BYTES} (ptr_ompl.maps.images.MAX_YAML_BYTES); refused before parsing")
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
         raise MapError(f"{path}: no such map file") from None
@@ -146,6 +173,8 @@ def read_ros_yaml(path):
         raise MapError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     except RecursionError:
         raise MapError(f"{path}: nested too deeply to be a map file") from None
+    except ValueError as exc:                # PyYAML's int() beyond Python's digit limit
+        raise MapError(f"{path}: not a valid map YAML ({exc})") from None
     if not isinstance(data, dict):
         raise MapError(f"{path}: a ROS map YAML must be a mapping of fields, not {type(data).__name__}")
     missing = [f for f in ("image", "resolution") if f not in data]
@@ -154,20 +183,20 @@ def read_ros_yaml(path):
                        "image and resolution")
     image = data["image"]
     if not isinstance(image, str) or not image:
-        raise MapError(f"{path}: image {image!r} must be a file name")
+        raise MapError(f"{path}: image {_show(image)} must be a file name")
     resolution = _real(data["resolution"], "resolution", path)
     if resolution <= 0:
         raise MapError(f"{path}: resolution {resolution!r} must be > 0 (metres per pixel)")
     origin = data.get("origin", [0.0, 0.0, 0.0])
     if isinstance(origin, (str, bytes, dict)) or not isinstance(origin, (list, tuple)) or len(origin) not in (2, 3):
-        raise MapError(f"{path}: origin {origin!r} must be [x, y, yaw]")
+        raise MapError(f"{path}: origin {_show(origin)} must be [x, y, yaw]")
     x0, y0 = (_real(v, f"origin {label}", path) for v, label in zip(origin[:2], "xy"))
     if len(origin) == 3 and _real(origin[2], "origin yaw", path) != 0.0:
-        raise MapError(f"{path}: origin yaw {origin[2]!r} is not supported; ptr_ompl maps are axis-aligned "
+        raise MapError(f"{path}: origin yaw {_show(origin[2])} is not supported; ptr_ompl maps are axis-aligned "
                        "(yaw must be 0)")
     negate = data.get("negate", 0)
     if negate not in (0, 1) or isinstance(negate, float):
-        raise MapError(f"{path}: negate {negate!r} must be 0 or 1")
+        raise MapError(f"{path}: negate {_show(negate)} must be 0 or 1")
     occ = _real(data.get("occupied_thresh", 0.65), "occupied_thresh", path)
     free = _real(data.get("free_thresh", 0.196), "free_thresh", path)
     for label, v in (("occupied_thresh", occ), ("free_thresh", free)):
@@ -177,7 +206,7 @@ def read_ros_yaml(path):
         raise MapError(f"{path}: free_thresh {free!r} must be below occupied_thresh {occ!r}")
     mode = data.get("mode", "trinary")
     if mode not in _ROS_MODES:
-        raise MapError(f"{path}: mode {mode!r} is not supported; use one of {', '.join(_ROS_MODES)}")
+        raise MapError(f"{path}: mode {_show(mode)} is not supported; use one of {', '.join(_ROS_MODES)}")
     image_path = Path(image) if Path(image).is_absolute() else path.parent / image
     return image_path, resolution, (x0, y0), bool(negate), occ, free, mode
 
@@ -188,7 +217,7 @@ def _need_point(value, label, where):
         raise MapError(f"{where}: an image map has no {label}; pass {label}=(x, y) (on the command line "
                        f"{flag}) in the map's coordinates")
     if isinstance(value, (str, bytes)) or not hasattr(value, "__len__") or len(value) != 2:
-        raise MapError(f"{where}: {label} {value!r} must be a pair of numbers (x, y)")
+        raise MapError(f"{where}: {label} {_show(value)} must be a pair of numbers (x, y)")
     return (_real(value[0], f"{label} x", where), _real(value[1], f"{label} y", where))
 
 
@@ -281,21 +310,21 @@ def load_image_source(data, path):
         raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))} for an image source; allowed: "
                        f"{', '.join(IMAGE_SOURCE_REQUIRED + IMAGE_SOURCE_OPTIONAL)}")
     if "format" in data and data["format"] != FORMAT_NAME:
-        raise MapError(f"{where}: format {data['format']!r} is not {FORMAT_NAME!r}")
+        raise MapError(f"{where}: format {_show(data['format'])} is not {FORMAT_NAME!r}")
     if isinstance(data["version"], bool) or data["version"] != FORMAT_VERSION:
-        raise MapError(f"{where}: version {data['version']!r} is not supported; this ptr_ompl reads version "
+        raise MapError(f"{where}: version {_show(data['version'])} is not supported; this ptr_ompl reads version "
                        f"{FORMAT_VERSION}")
     image = data["image"]
     if not isinstance(image, str) or not image or Path(image).is_absolute():
-        raise MapError(f"{where}: image {image!r} must be a path relative to the map file's folder")
+        raise MapError(f"{where}: image {_show(image)} must be a path relative to the map file's folder")
     unknown_free = data.get("unknown_free", False)
     if not isinstance(unknown_free, bool):
-        raise MapError(f"{where}: unknown_free {unknown_free!r} must be true or false")
+        raise MapError(f"{where}: unknown_free {_show(unknown_free)} must be true or false")
     world = load_image_map(path.parent / image, start=data["start"], goal=data["goal"], step=data.get("step"),
                            unknown_free=unknown_free, name=data.get("name", path.stem))
     if "description" in data:
         if not isinstance(data["description"], str):
-            raise MapError(f"{where}: description {data['description']!r} must be a string")
+            raise MapError(f"{where}: description {_show(data['description'])} must be a string")
         world.description = data["description"]
     return world
 
