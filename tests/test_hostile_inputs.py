@@ -8,6 +8,10 @@ Three tables, each a list of cases ``(id, input, expected exception, message fra
   message as one line on stderr and exits with status 2, never a traceback.
   Cases with ``None`` as the exception are accepted, and their row says what
   they mean (``accepted`` checks it).
+* ``IMAGE_CASES``: image maps: bare PGM/PPM/PNG images (corrupt, truncated, empty, the wrong
+  format, 16-bit, headers announcing more than ``MAX_PIXELS``), ROS map_server YAML (not a
+  mapping, missing or bad fields, YAML bombs) and JSON image sources; each through ``load_map``
+  and through ``ptr-ompl convert`` (which loads as ``demo`` does, without planning).
 * ``CLI_CASES``: command lines that are wrong in other ways than the map.
 * ``PATH_CASES``: paths handed to :class:`PostTriangularRewiring` (from other
   planners, other spaces, with NaN, colliding, degenerate or huge).
@@ -354,6 +358,368 @@ def test_cli_unsolvable_map_says_so_on_stdout_with_exit_1(tmp_path):
     assert run.returncode == 1
     assert "Traceback" not in run.stderr
     assert "RRT found no exact solution in 0.3 s" in run.stdout
+
+
+# -- image maps: bare images, ROS map_server YAML, JSON image sources ---------------------------------
+#
+# Decisions recorded here (each row tests it):
+#
+# * An image above MAX_PIXELS (25 million) is refused from its header, before decoding: a 40-byte
+#   PGM that announces 100000 x 100000 pixels is a MapError at once, never a MemoryError.
+# * A ROS YAML above MAX_YAML_BYTES (64 KiB) is refused before parsing (PyYAML's pure-Python
+#   parser takes seconds on larger hostile files); values quoted in messages are abridged, so a
+#   billion-laughs alias is refused in milliseconds. An alias that is never used costs nothing.
+# * Fields of a ROS YAML that ptr_ompl does not know are ignored, as map_server ignores them; a
+#   field given twice keeps the last value (PyYAML's rule; unlike a JSON map file, which refuses it).
+# * PyYAML reads YAML 1.1: ``5e-2`` (no dot) is a string there, so ``resolution: 5e-2`` is refused
+#   as not a number (map_server's yaml-cpp would read 0.05); write ``5.0e-2`` or ``0.05``.
+# * A start or goal on the edge between an occupied and a free pixel is free (boundaries are free).
+# * A JSON file without ``"image"`` is a polygon map file and is told so (missing width, ...).
+
+IMAGE_GRID = np.array([[0, 0, 0, 0, 0, 0],
+                       [0, 1, 1, 0, 0, 0],
+                       [0, 1, 0, 0, 1, 0],
+                       [0, 0, 0, 1, 0, 0]], dtype=bool)     # 6 x 4; (row 2, column 1) is occupied
+IMAGE_QUERY = {"start": (0.5, 0.5), "goal": (5.5, 3.5)}     # free in the bare image and in the YAML
+
+
+def pgm(grid=IMAGE_GRID):
+    """A binary PGM (P5) of a boolean grid: occupied black, free white."""
+    values = np.where(np.asarray(grid, dtype=bool), 0, 255).astype(np.uint8)
+    return f"P5\n{values.shape[1]} {values.shape[0]}\n255\n".encode() + values.tobytes()
+
+
+def png(array):
+    """PNG bytes of a uint8 array (H x W or H x W x C), written by Pillow."""
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(np.asarray(array, dtype=np.uint8)).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def _png_chunk(kind, data):
+    import struct
+    import zlib
+
+    return struct.pack(">I", len(data)) + kind + data + struct.pack(">I", zlib.crc32(kind + data))
+
+
+def png_header_only(width, height, depth=8):
+    """A PNG with an IHDR announcing ``width x height`` grey pixels of ``depth`` bits and no pixel data."""
+    import struct
+
+    ihdr = struct.pack(">IIBBBBB", width, height, depth, 0, 0, 0, 0)
+    return b"\x89PNG\r\n\x1a\n" + _png_chunk(b"IHDR", ihdr) + _png_chunk(b"IEND", b"")
+
+
+def ros_yaml(**fields):
+    """A map_server YAML naming ok.pgm at 1 m per pixel; ``field=...`` deletes a field."""
+    data = {"image": "ok.pgm", "resolution": 1.0, "origin": [0.0, 0.0, 0.0], "negate": 0,
+            "occupied_thresh": 0.65, "free_thresh": 0.196}
+    for key, value in fields.items():
+        if value is ...:
+            del data[key]
+        else:
+            data[key] = value
+    return "".join(f"{key}: {json.dumps(value)}\n" for key, value in data.items())   # JSON values are YAML
+
+
+def image_source(**fields):
+    """A JSON image source naming ok.pgm; ``field=...`` deletes a field."""
+    data = {"format": "ptr-ompl-map", "version": 1, "image": "ok.pgm", "start": [0.5, 0.5], "goal": [5.5, 3.5]}
+    for key, value in fields.items():
+        if value is ...:
+            del data[key]
+        else:
+            data[key] = value
+    return json.dumps(data)
+
+
+TRUNCATED_PNG = png(np.random.default_rng(0).integers(0, 255, (200, 200)))
+TRUNCATED_PNG = TRUNCATED_PNG[: len(TRUNCATED_PNG) // 2]
+BILLION_LAUGHS = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{b}: &{b} [{', '.join(['*' + a] * 9)}]\n" for a, b in zip("abcdefgh", "bcdefghi"))   # *i: 9**9 items
+UNKNOWN_CELL = np.where(IMAGE_GRID, 0, 254).astype(np.uint8)
+UNKNOWN_CELL[0, 3] = 205                                    # unknown in map_server's trinary rule
+
+
+def _unknown_is_occupied(world):
+    return not world.is_free((3.5, 3.5)) and world.is_free((2.5, 3.5))
+
+
+def _grid_as_drawn(world):
+    """The bare image in pixel units: pixel (r, c) is [c, c+1] x [r, r+1]."""
+    return (world.bounds == (0.0, 0.0, 6.0, 4.0) and not world.is_free((2.5, 1.5)) and world.is_free((2.5, 2.5))
+            and world.pinches == ((4.0, 3.0),))
+
+
+def _yaml_flipped(world):
+    """The ROS YAML: y up, row 0 at the top, so pixel (r, c) is [c, c+1] x [3-r, 4-r] (the bare image flipped)."""
+    return (world.bounds == (0.0, 0.0, 6.0, 4.0) and not world.is_free((2.5, 2.5)) and world.is_free((2.5, 1.5))
+            and world.pinches == ((4.0, 1.0),))
+
+
+def image_case(id, files, error, fragments=(), *, open=None, query=IMAGE_QUERY, accepted=None, notes="",
+               loader=None, cli=True, cli_fragments=None):
+    """A row of IMAGE_CASES: ``files`` (name -> bytes or text) are written beside ok.pgm; the first is loaded."""
+    return Case(id, files, error, fragments, accepted=accepted, notes=notes,
+                extra={"open": open or next(iter(files)), "query": query, "loader": loader, "cli": cli,
+                       "cli_fragments": cli_fragments})
+
+
+IMAGE_CASES = [
+    # bare images: files and formats
+    image_case("image-empty", {"e.png": b""}, MapError, (FILE, "the image file is empty")),
+    image_case("image-missing", {}, MapError, (FILE, "no such image file"), open="nope.pgm"),
+    image_case("image-directory", {"d.pgm": DIRECTORY}, MapError, (FILE, "no such image file")),
+    image_case("png-corrupt", {"c.png": b"\x89PNG\r\n\x1a\nnot really"}, MapError, (FILE, "not a readable PNG")),
+    image_case("png-truncated", {"t.png": TRUNCATED_PNG}, MapError, (FILE, "corrupt or truncated")),
+    image_case("png-bit-flip-in-data", {"f.png": TRUNCATED_PNG[:60] + bytes([TRUNCATED_PNG[60] ^ 0x10])
+                                        + TRUNCATED_PNG[61:]}, MapError, (FILE,)),
+    image_case("png-named-pgm", {"p.pgm": png(np.full((4, 6), 255))}, MapError,
+               (FILE, "not a readable PGM image", "cannot identify")),
+    image_case("pgm-named-png", {"p.png": pgm()}, MapError, (FILE, "not a readable PNG image")),
+    image_case("pgm-header-only", {"h.pgm": b"P5"}, MapError, (FILE, "not a readable PGM image", "EOF")),
+    image_case("pgm-pixels-truncated", {"t.pgm": pgm()[:-5]}, MapError, (FILE, "corrupt or truncated")),
+    image_case("pgm-maxval-0", {"m.pgm": b"P5 6 4 0\n" + bytes(24)}, MapError, (FILE, "maxval")),
+    image_case("pgm-16-bit", {"s.pgm": b"P5 6 4 65535\n" + b"\xff" * 48}, MapError,
+               (FILE, "image mode 'I' is not supported", "8-bit images only")),
+    image_case("png-16-bit", {"s.png": png_header_only(6, 4, depth=16)}, MapError,
+               (FILE, "image mode 'I;16' is not supported")),
+    image_case("pgm-ascii-p2", {"a.pgm": b"P2 6 4 255\n" + b"255 " * 24}, None, accepted=lambda w: len(w.obstacles) == 0,
+               notes="plain (ASCII) PGM is PGM"),
+    image_case("ppm-in-pgm-file", {"c.pgm": b"P6 6 4 255\n" + b"\xff" * 72}, None,
+               accepted=lambda w: len(w.obstacles) == 0, notes="the .pgm/.ppm reader takes every PNM variant"),
+    image_case("unsupported-bmp", {"x.bmp": b"BM"}, MapError, (FILE, "unsupported map format '.bmp'", "supported: .json"),
+               loader="load_image_map", cli_fragments=(FILE, "not valid JSON"),
+               notes="load_map (and so the CLI) reads an unknown suffix as a JSON map file"),
+    # bare images: size limits (refused from the header, before decoding: never a MemoryError)
+    image_case("pgm-100000-squared-header", {"big.pgm": b"P5 100000 100000 255\n\x00\x00"}, MapError,
+               (FILE, "limit of 25000000 pixels", "before decoding")),
+    image_case("pgm-one-side-over-limit", {"big.pgm": f"P5\n{int(25_000_000 ** 0.5) + 1} {int(25_000_000 ** 0.5) + 1}"
+                                                      f"\n255\n".encode()}, MapError,
+               (FILE, "5001 x 5001 = 25010001 pixels", "limit", "before decoding")),
+    image_case("pgm-one-row-over-limit", {"row.pgm": b"P5 25000001 1 255\n" + bytes(10)}, MapError,
+               (FILE, "25000001 x 1", "before decoding")),
+    image_case("png-100000-squared-ihdr", {"big.png": png_header_only(100_000, 100_000)}, MapError,
+               (FILE, "limit of 25000000 pixels", "before decoding")),
+    image_case("pgm-size-digits-overflow", {"d.pgm": b"P5 99999999999999999999 1 255\n"}, MapError,
+               (FILE, "not a readable PGM image", "Token too long")),
+    # bare images: contents, start and goal
+    image_case("all-occupied", {"full.pgm": pgm(np.ones((3, 3), bool))}, MapError,
+               (FILE, "every cell of the 3 x 3 image is occupied")),
+    image_case("start-outside", {"ok.pgm": pgm()}, MapError, (FILE, "start (-1, 0.5) lies outside the map [0, 6]"),
+               query={"start": (-1, 0.5), "goal": (5.5, 3.5)}),
+    image_case("goal-occupied", {"ok.pgm": pgm()}, MapError,
+               (FILE, "goal (1.5, 2.5) lies in occupied cell (row 2, column 1)"),
+               query={"start": (0.5, 0.5), "goal": (1.5, 2.5)}),
+    image_case("start-equals-goal", {"ok.pgm": pgm()}, MapError, (FILE, "start and goal are both (0.5, 0.5)"),
+               query={"start": (0.5, 0.5), "goal": (0.5, 0.5)}),
+    image_case("start-on-occupied-pixel-edge", {"ok.pgm": pgm()}, None, query={"start": (1.0, 2.5), "goal": (5.5, 3.5)},
+               accepted=lambda w: w.is_free((1.0, 2.5)) and not w.is_free((1.01, 2.5)),
+               notes="the edge between a free and an occupied pixel is free"),
+    image_case("start-on-map-corner", {"ok.pgm": pgm()}, None, query={"start": (0, 0), "goal": (6, 4)},
+               accepted=lambda w: w.is_free(w.start) and w.is_free(w.goal)),
+    image_case("start-nan", {"ok.pgm": pgm()}, MapError, (FILE, "start x nan must be finite"),
+               query={"start": (math.nan, 0.5), "goal": (5.5, 3.5)}, cli=False,
+               notes="the CLI refuses a NaN coordinate itself (argparse)"),
+    image_case("start-three-numbers", {"ok.pgm": pgm()}, MapError, (FILE, "start (1, 2, 3) must be a pair"),
+               query={"start": (1, 2, 3), "goal": (5.5, 3.5)}, cli=False),
+    image_case("bare-image", {"ok.png": png(np.where(IMAGE_GRID, 0, 255))}, None, accepted=_grid_as_drawn),
+    # ROS map_server YAML: the file
+    image_case("yaml-list", {"a.yaml": "- 1\n- 2\n"}, MapError, (FILE, "must be a mapping of fields, not list")),
+    image_case("yaml-empty", {"e.yaml": ""}, MapError, (FILE, "must be a mapping of fields, not NoneType")),
+    image_case("yaml-set", {"s.yaml": "!!set {a, b}\n"}, MapError, (FILE, "mapping of fields, not set")),
+    image_case("yaml-syntax", {"s.yaml": "image: [ok.pgm\n"}, MapError, (FILE, "not valid YAML")),
+    image_case("yaml-two-documents", {"s.yaml": ros_yaml() + "---\nimage: x.pgm\n"}, MapError,
+               (FILE, "not valid YAML", "single document")),
+    image_case("yaml-python-tag", {"p.yaml": "image: !!python/object/apply:os.system [echo hi]\nresolution: 1.0\n"},
+               MapError, (FILE, "not valid YAML", "could not determine a constructor"),
+               notes="safe_load: no object is built, no code runs"),
+    image_case("yaml-binary", {"b.yaml": bytes(range(256))}, MapError, (FILE, "cannot be read as UTF-8")),
+    image_case("yaml-utf-16", {"u.yaml": ros_yaml().encode("utf-16")}, MapError, (FILE, "cannot be read as UTF-8")),
+    image_case("yaml-missing", {}, MapError, (FILE, "no such map file"), open="nope.yaml"),
+    image_case("yaml-above-size-limit", {"big.yaml": ros_yaml() + "# " + "x" * 70_000 + "\n"}, MapError,
+               (FILE, "above the limit of 65536", "before parsing")),
+    image_case("yaml-deeply-nested", {"n.yaml": "a: " + "[" * 3000 + "]" * 3000 + "\n" + ros_yaml()}, MapError,
+               (FILE, "nested too deeply"), cli=False, notes="about 2 s in PyYAML: through the API only"),
+    image_case("yaml-billion-laughs-unused", {"l.yaml": BILLION_LAUGHS + ros_yaml()}, None, accepted=_yaml_flipped,
+               notes="aliases share one list: a billion laughs costs nothing until something walks it"),
+    image_case("yaml-billion-laughs-as-origin", {"l.yaml": BILLION_LAUGHS + ros_yaml(origin=...) + "origin: *i\n"},
+               MapError, (FILE, "origin [[[...], [...], [...], [...], ...]", "must be [x, y, yaw]"),
+               notes="the message quotes the value abridged (a full repr took 150 s)"),
+    image_case("yaml-billion-laughs-as-mode", {"l.yaml": BILLION_LAUGHS + ros_yaml() + "mode: *i\n"}, MapError,
+               (FILE, "mode [[[...]", "is not supported")),
+    image_case("yaml-recursive-alias", {"r.yaml": ros_yaml(negate=...) + "negate: &n [*n]\n"}, MapError,
+               (FILE, "negate [[[...]]] must be 0 or 1")),
+    image_case("yaml-integer-5000-digits", {"d.yaml": ros_yaml(resolution=...) + "resolution: " + "1" * 5000 + "\n"},
+               MapError, (FILE, "not a valid map YAML", "4300 digits")),
+    # ROS map_server YAML: the fields
+    image_case("yaml-no-image", {"b.yaml": ros_yaml(image=...)}, MapError, (FILE, "missing field(s) 'image'")),
+    image_case("yaml-no-resolution", {"b.yaml": ros_yaml(resolution=...)}, MapError,
+               (FILE, "missing field(s) 'resolution'")),
+    image_case("yaml-image-list", {"b.yaml": ros_yaml(image=["ok.pgm"])}, MapError,
+               (FILE, "image ['ok.pgm'] must be a file name")),
+    image_case("yaml-image-missing", {"b.yaml": ros_yaml(image="nope.pgm")}, MapError, ("nope.pgm", "no such image file")),
+    image_case("yaml-image-is-yaml", {"b.yaml": ros_yaml(image="b.yaml")}, MapError,
+               ("b.yaml", "unsupported image format '.yaml'")),
+    image_case("yaml-image-bmp", {"b.yaml": ros_yaml(image="x.bmp"), "x.bmp": b"BM"}, MapError,
+               ("x.bmp", "unsupported image format '.bmp'", "supported: .pgm, .ppm, .png")),
+    image_case("resolution-zero", {"r.yaml": ros_yaml(resolution=0)}, MapError, (FILE, "resolution 0.0 must be > 0")),
+    image_case("resolution-negative", {"r.yaml": ros_yaml(resolution=-1)}, MapError, (FILE, "resolution -1.0 must be > 0")),
+    image_case("resolution-nan", {"r.yaml": ros_yaml(resolution=...) + "resolution: .nan\n"}, MapError,
+               (FILE, "resolution nan must be finite")),
+    image_case("resolution-inf", {"r.yaml": ros_yaml(resolution=...) + "resolution: .inf\n"}, MapError,
+               (FILE, "resolution inf must be finite")),
+    image_case("resolution-string", {"r.yaml": ros_yaml(resolution="0.05")}, MapError,
+               (FILE, "resolution '0.05' must be a number")),
+    image_case("resolution-400-digits", {"r.yaml": ros_yaml(resolution=int("9" * 400))}, MapError,
+               (FILE, "resolution is too large for a float")),
+    image_case("resolution-exponent-without-dot", {"r.yaml": ros_yaml(resolution=...) + "resolution: 5e-2\n"},
+               MapError, (FILE, "resolution '5e-2' must be a number"), notes="YAML 1.1: 5e-2 is a string"),
+    image_case("origin-yaw", {"o.yaml": ros_yaml(origin=[0, 0, 0.5])}, MapError, (FILE, "origin yaw 0.5", "yaw must be 0")),
+    image_case("origin-one-number", {"o.yaml": ros_yaml(origin=[0])}, MapError, (FILE, "origin [0] must be [x, y, yaw]")),
+    image_case("origin-nan", {"o.yaml": ros_yaml(origin=...) + "origin: [.nan, 0, 0]\n"}, MapError,
+               (FILE, "origin x nan must be finite")),
+    image_case("negate-2", {"n.yaml": ros_yaml(negate=2)}, MapError, (FILE, "negate 2 must be 0 or 1")),
+    image_case("negate-half", {"n.yaml": ros_yaml(negate=0.5)}, MapError, (FILE, "negate 0.5 must be 0 or 1")),
+    image_case("occupied-thresh-above-1", {"t.yaml": ros_yaml(occupied_thresh=1.5)}, MapError,
+               (FILE, "occupied_thresh 1.5 must lie in [0, 1]")),
+    image_case("free-thresh-negative", {"t.yaml": ros_yaml(free_thresh=-0.1)}, MapError,
+               (FILE, "free_thresh -0.1 must lie in [0, 1]")),
+    image_case("free-thresh-nan", {"t.yaml": ros_yaml(free_thresh=...) + "free_thresh: .nan\n"}, MapError,
+               (FILE, "free_thresh nan must be finite")),
+    image_case("thresholds-equal", {"t.yaml": ros_yaml(occupied_thresh=0.3, free_thresh=0.3)}, MapError,
+               (FILE, "free_thresh 0.3 must be below occupied_thresh 0.3")),
+    image_case("mode-raw", {"m.yaml": ros_yaml(mode="raw")}, MapError, (FILE, "mode 'raw' is not supported")),
+    image_case("mode-number", {"m.yaml": ros_yaml(mode=3)}, MapError, (FILE, "mode 3 is not supported")),
+    image_case("yaml-unknown-field", {"u.yaml": ros_yaml(colour="red")}, None, accepted=_yaml_flipped,
+               notes="map_server ignores fields it does not know; so does ptr_ompl"),
+    image_case("yaml-field-twice", {"u.yaml": ros_yaml() + "image: nope.pgm\n"}, MapError,
+               ("nope.pgm", "no such image file"), notes="the last one wins (PyYAML), unlike a JSON map file"),
+    image_case("yaml-unknown-cell-occupied", {"k.yaml": ros_yaml(image="k.pgm"), "k.pgm": b"P5\n6 4\n255\n" + UNKNOWN_CELL.tobytes()}, None,
+               accepted=_unknown_is_occupied, query={"start": (0.5, 0.5), "goal": (5.5, 0.5)}),
+    image_case("yaml", {"m.yaml": ros_yaml()}, None, accepted=_yaml_flipped),
+    # JSON image sources
+    image_case("source-no-image", {"s.json": image_source(image=...)}, MapError,
+               (FILE, "missing field(s) 'width', 'height', 'obstacles'"), query=None,
+               notes="without 'image' the file is a polygon map file"),
+    image_case("source-no-start", {"s.json": image_source(start=...)}, MapError, (FILE, "missing field(s) 'start'"),
+               query=None),
+    image_case("source-no-goal", {"s.json": image_source(goal=...)}, MapError, (FILE, "missing field(s) 'goal'"),
+               query=None),
+    image_case("source-absolute-image", {"s.json": image_source(image="/etc/ok.pgm")}, MapError,
+               (FILE, "image '/etc/ok.pgm' must be a path relative to the map file's folder"), query=None),
+    image_case("source-image-number", {"s.json": image_source(image=3)}, MapError, (FILE, "image 3 must be a path"),
+               query=None),
+    image_case("source-unknown-field", {"s.json": image_source(colour="red")}, MapError,
+               (FILE, "unknown field(s) 'colour' for an image source", "allowed:"), query=None),
+    image_case("source-image-missing", {"s.json": image_source(image="nope.pgm")}, MapError,
+               ("nope.pgm", "no such image file"), query=None),
+    image_case("source-image-bmp", {"s.json": image_source(image="x.bmp"), "x.bmp": b"BM"}, MapError,
+               ("x.bmp", "unsupported map format '.bmp'"), query=None),
+    image_case("source-unknown-free-string", {"s.json": image_source(unknown_free="yes")}, MapError,
+               (FILE, "unknown_free 'yes' must be true or false"), query=None),
+    image_case("source-unknown-free-1", {"s.json": image_source(unknown_free=1)}, MapError,
+               (FILE, "unknown_free 1 must be true or false"), query=None),
+    image_case("source-version-2", {"s.json": image_source(version=2)}, MapError, (FILE, "version 2 is not supported"),
+               query=None),
+    image_case("source-start-occupied", {"s.json": image_source(start=[1.5, 2.5])}, MapError,
+               ("ok.pgm", "start (1.5, 2.5) lies in occupied cell (row 2, column 1)"), query=None),
+    image_case("source-names-bad-yaml", {"s.json": image_source(image="m.yaml"), "m.yaml": ros_yaml(mode="raw")},
+               MapError, ("m.yaml", "mode 'raw' is not supported"), query=None),
+    image_case("source", {"s.json": image_source(step=0.5)}, None, query=None,
+               accepted=lambda w: _grid_as_drawn(w) and w.step == 0.5 and w.name == "s"),
+    image_case("source-unknown-free", {"s.json": image_source(image="k.yaml", unknown_free=True, goal=[5.5, 0.5]),
+                                       "k.yaml": ros_yaml(image="k.pgm"),
+                                       "k.pgm": b"P5\n6 4\n255\n" + UNKNOWN_CELL.tobytes()}, None, query=None,
+               accepted=lambda w: w.is_free((3.5, 3.5))),
+]
+
+
+def _write_image_case(case, directory):
+    (directory / "ok.pgm").write_bytes(pgm())
+    for name, content in case.input.items():
+        path = directory / name
+        if content is DIRECTORY:
+            path.mkdir()
+        elif isinstance(content, bytes):
+            path.write_bytes(content)
+        else:
+            path.write_text(content, encoding="utf-8")
+    return directory / case.extra["open"]
+
+
+def _image_fragments(fragments, path):
+    return [f.replace(FILE, path.name) for f in fragments]
+
+
+@pytest.mark.parametrize("case", IMAGE_CASES, ids=lambda c: c.id)
+def test_image_map(case, tmp_path):
+    path = _write_image_case(case, tmp_path)
+    query = case.extra["query"] or {}
+    from ptr_ompl.maps.images import load_image_map
+
+    loader = load_image_map if case.extra["loader"] == "load_image_map" else load_map
+    if case.error is None:
+        world = loader(path, **query)
+        assert bool(case.accepted(world)) is True
+        return
+    with pytest.raises(case.error) as info:
+        loader(path, **query)
+    message = str(info.value)
+    for fragment in _image_fragments(case.fragments, path):
+        assert fragment in message, f"{fragment!r} not in {message!r}"
+    assert "\n" not in message and len(message) < 1000
+
+
+def _convert_args(case, path, out):
+    args = ["convert", str(path), "-o", str(out)]
+    for key in ("start", "goal"):
+        if case.extra["query"]:
+            args += [f"--{key}", *map(str, case.extra["query"][key])]
+    return args
+
+
+IMAGE_CLI_CASES = [c for c in IMAGE_CASES if c.extra["cli"]]
+
+
+@pytest.mark.parametrize("case", IMAGE_CLI_CASES, ids=lambda c: c.id)
+def test_cli_on_image_maps(case, tmp_path, capsys):
+    """``ptr-ompl convert`` (loads as ``demo`` does, without planning): one line and exit 2, or the map written."""
+    path = _write_image_case(case, tmp_path)
+    out = tmp_path / "out.json"
+    code = cli.main(_convert_args(case, path, out))
+    captured = capsys.readouterr()
+    if case.error is None:
+        assert code == 0 and captured.err == "", captured.err
+        assert case.accepted(PolygonMap.from_file(out))
+        return
+    assert captured.out == "" and not out.exists()
+    assert_one_line_error(code, captured.err, _image_fragments(case.extra["cli_fragments"] or case.fragments, path))
+
+
+IMAGE_SUBPROCESS_IDS = ["pgm-100000-squared-header", "yaml-billion-laughs-as-origin", "source-absolute-image"]
+
+
+def test_cli_subprocess_refuses_bad_image_maps_in_one_line(tmp_path):
+    """A few rows through ``ptr-ompl demo`` in a fresh interpreter, as a user runs it."""
+    cases = [c for c in IMAGE_CASES if c.id in IMAGE_SUBPROCESS_IDS]
+    assert len(cases) == len(IMAGE_SUBPROCESS_IDS)
+    runs = []
+    for case in cases:
+        directory = tmp_path / case.id
+        directory.mkdir()
+        path = _write_image_case(case, directory)
+        args = ["demo", str(path), "--time-limit", "0.2"] + _convert_args(case, path, "x")[4:]
+        runs.append((case, path, args))
+    with ThreadPoolExecutor(max_workers=3) as pool:
+        results = list(pool.map(lambda r: _cli(*r[2]), runs))
+    for (case, path, _), run in zip(runs, results):
+        assert_one_line_error(run.returncode, run.stderr, _image_fragments(case.fragments, path))
 
 
 # -- constructing maps from Python ----------------------------------------------------------------------

@@ -5,7 +5,7 @@ import pytest
 from PIL import Image
 
 from ptr_ompl import MapError, load_map
-from ptr_ompl.maps.images import MAX_PIXELS, load_image_map
+from ptr_ompl.maps.images import load_image_map
 from ptr_ompl.maps.raster import maze_grid, pixel_to_world
 
 
@@ -95,71 +95,8 @@ def test_missing_start_or_goal_says_what_to_pass(tmp_path):
         load_map(path, start=(0.5, 0.5))
 
 
-def _bad(tmp_path, name):
-    """Each bad input: (path, kwargs, words the message must hold)."""
-    p = tmp_path
-    ok = _save(p / "ok.pgm", GRID)
-    q = dict(start=(0.5, 0.5), goal=(5.5, 3.5))
-    if name == "empty":
-        (p / "e.png").write_bytes(b"")
-        return p / "e.png", q, ("e.png", "empty")
-    if name == "corrupt":
-        (p / "c.png").write_bytes(b"\x89PNG\r\n\x1a\nnot really")
-        return p / "c.png", q, ("c.png", "not a readable PNG")
-    if name == "truncated":
-        Image.fromarray(np.random.default_rng(0).integers(0, 255, (200, 200), dtype=np.uint8)).save(p / "t.png")
-        data = (p / "t.png").read_bytes()
-        (p / "t.png").write_bytes(data[: len(data) // 2])
-        return p / "t.png", q, ("t.png", "corrupt or truncated")
-    if name == "unsupported":
-        (p / "x.bmp").write_bytes(b"BM")
-        return p / "x.bmp", q, ("x.bmp",)
-    if name == "not-mapping":
-        (p / "a.yaml").write_text("- 1\n- 2\n")
-        return p / "a.yaml", q, ("a.yaml", "mapping")
-    if name == "no-image":
-        return _yaml(p / "b.yaml", resolution=1.0), q, ("b.yaml", "'image'")
-    if name == "no-resolution":
-        return _yaml(p / "b.yaml", image="ok.pgm"), q, ("b.yaml", "'resolution'")
-    if name.startswith("resolution="):
-        value = float(name.split("=")[1])
-        return _yaml(p / "r.yaml", image="ok.pgm", resolution=value), q, ("r.yaml", "resolution")
-    if name == "thresh-range":
-        return _yaml(p / "t.yaml", image="ok.pgm", resolution=1.0, occupied_thresh=1.5), q, ("occupied_thresh", "[0, 1]")
-    if name == "thresh-order":
-        return (_yaml(p / "t.yaml", image="ok.pgm", resolution=1.0, occupied_thresh=0.3, free_thresh=0.3), q,
-                ("free_thresh", "below occupied_thresh"))
-    if name == "mode":
-        return _yaml(p / "t.yaml", image="ok.pgm", resolution=1.0, mode="raw"), q, ("t.yaml", "mode 'raw'")
-    if name == "yaw":
-        return _yaml(p / "t.yaml", image="ok.pgm", resolution=1.0, origin=[0, 0, 0.5]), q, ("yaw",)
-    if name == "too-big":
-        # a PGM header that announces more pixels than the limit, with no pixel data at all
-        side = int(MAX_PIXELS ** 0.5) + 1
-        (p / "big.pgm").write_bytes(f"P5\n{side} {side}\n255\n".encode())
-        return p / "big.pgm", q, ("big.pgm", "limit", "before decoding")
-    if name == "start-outside":
-        return ok, dict(start=(-1, 0.5), goal=(5.5, 3.5)), ("ok.pgm", "start", "outside the map")
-    if name == "goal-occupied":
-        return ok, dict(start=(0.5, 0.5), goal=(1.5, 2.5)), ("ok.pgm", "goal", "occupied cell (row 2, column 1)")
-    if name == "all-occupied":
-        return _save(p / "full.pgm", np.ones((3, 3), bool)), q, ("full.pgm", "every cell")
-    raise AssertionError(name)
-
-
-BAD = ["empty", "corrupt", "truncated", "unsupported", "not-mapping", "no-image", "no-resolution",
-       "resolution=0", "resolution=-1", "resolution=nan", "resolution=inf", "thresh-range", "thresh-order",
-       "mode", "yaw", "too-big", "start-outside", "goal-occupied", "all-occupied"]
-
-
-@pytest.mark.parametrize("name", BAD)
-def test_bad_input_is_a_map_error_naming_the_file_and_rule(tmp_path, name):
-    path, kwargs, words = _bad(tmp_path, name)
-    loader = load_image_map if name == "unsupported" else load_map
-    with pytest.raises(MapError) as info:
-        loader(path, **kwargs)
-    for word in words:
-        assert word in str(info.value)
+# The bad inputs (corrupt, truncated, empty or unsupported images, bad YAML fields, images above the pixel
+# limit, start or goal outside or occupied, ...) are rows of IMAGE_CASES in tests/test_hostile_inputs.py.
 
 
 def test_the_yaml_reads_only_the_image_it_names(tmp_path, monkeypatch):
