@@ -371,8 +371,8 @@ def test_cli_unsolvable_map_says_so_on_stdout_with_exit_1(tmp_path):
 #   billion-laughs alias is refused in milliseconds. An alias that is never used costs nothing.
 # * Fields of a ROS YAML that ptr_ompl does not know are ignored, as map_server ignores them; a
 #   field given twice keeps the last value (PyYAML's rule; unlike a JSON map file, which refuses it).
-# * PyYAML reads YAML 1.1: ``5e-2`` (no dot) is a string there, so ``resolution: 5e-2`` is refused
-#   as not a number (map_server's yaml-cpp would read 0.05); write ``5.0e-2`` or ``0.05``.
+# * ``5e-2`` and ``1e-05`` (no dot) are numbers, as map_server's yaml-cpp reads them (PyYAML alone
+#   follows YAML 1.1 and would make them strings); a quoted ``'0.05'`` is a string and refused.
 # * A start or goal on the edge between an occupied and a free pixel is free (boundaries are free).
 # * A JSON file without ``"image"`` is a polygon map file and is told so (missing width, ...).
 
@@ -578,8 +578,11 @@ IMAGE_CASES = [
                (FILE, "resolution '0.05' must be a number")),
     image_case("resolution-400-digits", {"r.yaml": ros_yaml(resolution=int("9" * 400))}, MapError,
                (FILE, "resolution is too large for a float")),
-    image_case("resolution-exponent-without-dot", {"r.yaml": ros_yaml(resolution=...) + "resolution: 5e-2\n"},
-               MapError, (FILE, "resolution '5e-2' must be a number"), notes="YAML 1.1: 5e-2 is a string"),
+    image_case("resolution-exponent-without-dot", {"r.yaml": ros_yaml(resolution=..., origin=...)
+                                                   + "resolution: 5e-2\norigin: [0, 1e-05, 0]\n"}, None,
+               query={"start": (0.025, 0.025), "goal": (0.275, 0.175)},
+               accepted=lambda w: w.bounds == pytest.approx((0, 1e-05, 0.3, 0.20001)),
+               notes="found by the YAML fuzz: Python writes 0.00001 as 1e-05"),
     image_case("origin-yaw", {"o.yaml": ros_yaml(origin=[0, 0, 0.5])}, MapError, (FILE, "origin yaw 0.5", "yaw must be 0")),
     image_case("origin-one-number", {"o.yaml": ros_yaml(origin=[0])}, MapError, (FILE, "origin [0] must be [x, y, yaw]")),
     image_case("origin-nan", {"o.yaml": ros_yaml(origin=...) + "origin: [.nan, 0, 0]\n"}, MapError,

@@ -22,7 +22,8 @@ whose obstacles are the exact union of the occupied pixels
   use for the scaled probabilities); ``raw`` is refused. Unknown cells are
   occupied unless ``unknown_free=True``. A non-zero yaw in ``origin`` is
   refused (the map would not be axis-aligned). The image path is relative
-  to the YAML's folder; only that one file is read.
+  to the YAML's folder; only that one file is read. Floats may be written
+  ``5e-2`` or ``1e-05`` (YAML 1.2, as map_server's yaml-cpp reads them).
 
 Images carry no start or goal: they are arguments, and a missing one is a
 :class:`~ptr_ompl.errors.MapError` that says what to pass. ``step`` (the
@@ -153,6 +154,30 @@ def _real(value, what, where):
     return value
 
 
+def _yaml_loader():
+    """PyYAML's SafeLoader, reading ``5e-2`` and ``1e-05`` as floats as map_server's yaml-cpp does.
+
+    PyYAML follows YAML 1.1, where a float needs a dot: ``1e-05`` (how Python
+    writes 0.00001) would be the string ``'1e-05'`` and a valid ROS map refused.
+    """
+    global _LOADER
+    if _LOADER is None:
+        import re
+
+        import yaml
+
+        class Loader(yaml.SafeLoader):
+            pass
+
+        Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"),
+                                     list("-+0123456789"))
+        _LOADER = Loader
+    return _LOADER
+
+
+_LOADER = None
+
+
 def read_ros_yaml(path):
     """Parse and check a map_server YAML; returns ``(image_path, resolution, (x0, y0), negate, occ, free, mode)``."""
     import yaml
@@ -168,7 +193,7 @@ def read_ros_yaml(path):
     except (OSError, UnicodeDecodeError) as exc:
         raise MapError(f"{path}: cannot be read as UTF-8 text ({exc})") from None
     try:
-        data = yaml.safe_load(text)
+        data = yaml.load(text, Loader=_yaml_loader())
     except yaml.YAMLError as exc:
         raise MapError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
     except RecursionError:
