@@ -1,16 +1,29 @@
 """Fuzz harness of the map loader: hostile dicts and files raise MapError, and nothing else.
 
-Three generators, from structured to raw: valid maps with random fields
-replaced by arbitrary JSON values; the JSON text of such maps with bytes
-inserted, deleted or replaced; and arbitrary JSON values. Whatever
+Three generators of JSON map files, from structured to raw: valid maps with
+random fields replaced by arbitrary JSON values; the JSON text of such maps
+with bytes inserted, deleted or replaced; and arbitrary JSON values. Whatever
 :meth:`PolygonMap.from_dict` or :meth:`PolygonMap.from_file` does with them,
 it either raises :class:`MapError` or returns a map that keeps the format's
 promises (free, distinct start and goal; obstacles inside the map; a
 lossless round trip through the file format).
 
-About half the dicts and files are valid maps left as drawn: each must load,
-and each of these two generators must make at least ``MIN_VALID_SHARE`` of
-valid and of loaded maps (25%), so a loader that refuses everything fails.
+Two generators of image maps (:func:`ptr_ompl.load_map` on a ``.pgm``/``.png``
+or a ROS ``.yaml``): small valid PGM and PNG images, then truncated, bit-flipped,
+with bytes inserted or deleted, or with header edits (sizes up to 10**20, among
+them headers announcing far more than ``MAX_PIXELS`` over a few bytes of data,
+odd maxvals, bit depths and colour types); and valid ROS YAML naming a valid image, then
+with fields replaced by wrong types, NaN, infinities, negative or out-of-range
+values, huge integers, deleted, extra, a non-mapping document, bytes edited, or
+YAML bombs (nesting a few hundred deep, billion-laughs aliases, recursive
+aliases). Each must raise :class:`MapError` (naming the file) or return a
+map whose start and goal are free; a valid input must load with the bounds it
+was drawn with.
+
+About half the dicts, files, images and YAML files are valid maps left as
+drawn: each must load, and each of these four generators must make at least
+``MIN_VALID_SHARE`` of valid and of loaded maps (25%), so a loader that
+refuses everything fails.
 
 Pure Python (no OMPL), so it runs inside pytest. On demand:
 ``python tests/fuzz/fuzz_map_loader.py --seconds 600``.
@@ -33,10 +46,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))     # tests/: wo
 from fuzz.budget import EXAMPLES_PER_ROUND, fuzz_seconds, run_for  # noqa: E402
 from worlds import obstacles  # noqa: E402
 
-from ptr_ompl import MapError, PolygonMap  # noqa: E402
+from ptr_ompl import MapError, PolygonMap, load_map  # noqa: E402
 from ptr_ompl.maps import FORMAT_NAME  # noqa: E402
 
-DEFAULT_SECONDS = 4.0
+DEFAULT_SECONDS = 6.0
 FIELDS = ("format", "version", "name", "description", "width", "height", "step", "start", "goal", "obstacles")
 
 FUZZ_SETTINGS = settings(max_examples=EXAMPLES_PER_ROUND, deadline=None, database=None, derandomize=False,
@@ -146,6 +159,203 @@ def flagged_map_texts(draw):
     return bytes(raw), False
 
 
+# -- image maps -----------------------------------------------------------------------------------------
+
+@st.composite
+def free_grids(draw):
+    """``(grid, free_cells)``: a small boolean grid (True = occupied) with at least two free cells."""
+    import numpy as np
+
+    h, w = draw(st.integers(1, 10)), draw(st.integers(2, 10))
+    bits = draw(st.lists(st.booleans(), min_size=h * w, max_size=h * w))
+    grid = np.array(bits, dtype=bool).reshape(h, w)
+    grid.flat[0] = grid.flat[-1] = False
+    free = [tuple(int(v) for v in rc) for rc in np.argwhere(~grid)]
+    i, j = draw(st.lists(st.integers(0, len(free) - 1), min_size=2, max_size=2, unique=True))
+    return grid, (free[i], free[j])
+
+
+def _png_bytes(values):
+    import io
+
+    from PIL import Image
+
+    buffer = io.BytesIO()
+    Image.fromarray(values).save(buffer, format="PNG")
+    return buffer.getvalue()
+
+
+def _pgm_bytes(values, width=None, height=None, maxval=255, magic="P5"):
+    h, w = values.shape[:2]
+    header = f"{magic}\n{w if width is None else width} {h if height is None else height}\n{maxval}\n"
+    return header.encode() + values.tobytes()
+
+
+def _png_with_ihdr(raw, width, height, depth, colour, fix_crc):
+    import struct
+    import zlib
+
+    if len(raw) < 33 or raw[12:16] != b"IHDR":
+        return raw
+    ihdr = struct.pack(">IIBB", min(width, 2**32 - 1), min(height, 2**32 - 1), depth, colour) + raw[26:29]
+    crc = struct.pack(">I", zlib.crc32(b"IHDR" + ihdr)) if fix_crc else raw[29:33]
+    return raw[:16] + ihdr + crc + raw[33:]
+
+
+SIZES = st.one_of(st.integers(0, 20), st.sampled_from([4999, 5000, 5001, 100_000, 25_000_001, 2**31 - 1, 2**31,
+                                                        2**32 - 1, 10**20]))
+
+
+@st.composite
+def flagged_images(draw):
+    """``(raw, suffix, start, goal, bounds, valid)``: a PGM or PNG of a small grid, about half left as drawn."""
+    import numpy as np
+
+    grid, ((r0, c0), (r1, c1)) = draw(free_grids())
+    values = np.where(grid, 0, 255).astype(np.uint8)
+    suffix = draw(st.sampled_from([".pgm", ".png"]))
+    if suffix == ".png" and draw(st.booleans()):
+        values = np.repeat(values[:, :, None], draw(st.sampled_from([2, 3, 4])), axis=2)   # LA, RGB, RGBA
+        values[:, :, -1] |= 128 if values.shape[2] in (2, 4) else 0                         # alpha above 127
+    raw = _pgm_bytes(values) if suffix == ".pgm" else _png_bytes(values)
+    start, goal = (c0 + 0.5, r0 + 0.5), (c1 + 0.5, r1 + 0.5)
+    bounds = (0.0, 0.0, float(grid.shape[1]), float(grid.shape[0]))
+    if draw(LEAVE_AS_DRAWN):
+        return raw, suffix, start, goal, bounds, True
+    raw = bytearray(raw)
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["truncate", "flip", "insert", "delete", "header", "header"]))
+        if kind == "truncate":
+            del raw[draw(st.integers(0, len(raw))):]
+        elif kind == "flip" and raw:
+            for _ in range(draw(st.integers(1, 4))):
+                raw[draw(st.integers(0, len(raw) - 1))] ^= 1 << draw(st.integers(0, 7))
+        elif kind == "insert":
+            position = draw(st.integers(0, len(raw)))
+            raw[position:position] = draw(st.binary(min_size=1, max_size=8))
+        elif kind == "delete" and raw:
+            position = draw(st.integers(0, len(raw) - 1))
+            del raw[position:position + draw(st.integers(1, 8))]
+        elif kind == "header" and suffix == ".pgm":
+            raw = bytearray(_pgm_bytes(values[:, :, 0] if values.ndim == 3 else values, draw(SIZES), draw(SIZES),
+                                       draw(st.sampled_from([0, 1, 127, 255, 256, 65535, 65536, -1])),
+                                       draw(st.sampled_from(["P5", "P5", "P2", "P6", "P4", "P1", "Pf", "P7"]))))
+        elif kind == "header":
+            raw = bytearray(_png_with_ihdr(bytes(raw), draw(SIZES), draw(SIZES), draw(st.sampled_from([1, 2, 8, 16, 3])),
+                                           draw(st.sampled_from([0, 2, 3, 4, 6, 5])), draw(st.booleans())))
+    return bytes(raw), suffix, start, goal, bounds, False
+
+
+YAML_SPECIALS = [".nan", ".inf", "-.inf", "-1", "0", "-0.0", "1.5", "2", "1e400", "5e-2", "9" * 400, "1" * 5000,
+                 "'0.5'", "true", "null", "~", "[]", "{}", "[1, 2]", "[0.0, 0.0, 0.5]", "{a: 1}", "!!binary aGk=",
+                 "2001-01-01", "0x10", "1:30", "!!python/name:os.system", "*i", "&r [*r]", '"\\ud800"', "raw",
+                 "scale", "trinary", "fuzz.pgm", "missing.pgm", "fuzz.yaml", "/dev/null", "x.bmp", "''",
+                 "[" * 200 + "]" * 200]
+BILLION_LAUGHS = "a: &a [x, x, x, x, x, x, x, x, x]\n" + "".join(
+    f"{b}: &{b} [{', '.join(['*' + a] * 9)}]\n" for a, b in zip("abcdefgh", "bcdefghi"))
+ROS_FIELDS = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode")
+
+
+@st.composite
+def flagged_ros_yaml(draw):
+    """``(yaml_text, image_bytes, start, goal, bounds, valid)``: a map_server YAML naming a valid PGM."""
+    import numpy as np
+
+    grid, ((r0, c0), (r1, c1)) = draw(free_grids())
+    negate = draw(st.sampled_from([0, 1]))
+    free_value, occupied_value = (254, 0) if negate == 0 else (0, 254)
+    image = _pgm_bytes(np.where(grid, occupied_value, free_value).astype(np.uint8))
+    resolution = draw(st.sampled_from([0.05, 0.1, 1.0, 2.5]) | st.floats(0.01, 10.0))
+    x0, y0 = draw(st.floats(-100, 100)), draw(st.floats(-100, 100))
+    free_thresh = draw(st.floats(0.01, 0.5))
+    occupied_thresh = draw(st.floats(free_thresh, 0.99).filter(lambda v: v > free_thresh))
+    h, w = grid.shape
+    fields = {"image": "fuzz.pgm", "resolution": repr(resolution), "origin": f"[{x0!r}, {y0!r}, 0.0]",
+              "negate": str(negate), "occupied_thresh": repr(occupied_thresh), "free_thresh": repr(free_thresh),
+              "mode": draw(st.sampled_from(["trinary", "scale"]))}
+    for optional in ("occupied_thresh", "free_thresh", "mode"):
+        if draw(st.integers(0, 3)) == 0:
+            del fields[optional]                        # the defaults (0.65, 0.196, trinary) are valid too
+    if not float(fields.get("free_thresh", 0.196)) < float(fields.get("occupied_thresh", 0.65)):
+        fields["occupied_thresh"], fields["free_thresh"] = repr(occupied_thresh), repr(free_thresh)
+    centre = lambda r, c: (x0 + (c + 0.5) * resolution, y0 + (h - 1 - r + 0.5) * resolution)   # noqa: E731
+    start, goal = centre(r0, c0), centre(r1, c1)
+    bounds = (x0, y0, x0 + w * resolution, y0 + h * resolution)
+    text = "".join(f"{k}: {v}\n" for k, v in fields.items())
+    if draw(LEAVE_AS_DRAWN):
+        return text.encode(), image, start, goal, bounds, True
+    prefix = ""
+    for _ in range(draw(st.integers(1, 3))):
+        kind = draw(st.sampled_from(["special", "json", "delete", "extra", "laughs", "document", "bytes"]))
+        if kind == "special":
+            fields[draw(st.sampled_from(ROS_FIELDS))] = draw(st.sampled_from(YAML_SPECIALS))
+        elif kind == "json":
+            fields[draw(st.sampled_from(ROS_FIELDS))] = json.dumps(draw(json_values))   # JSON is YAML
+        elif kind == "delete" and fields:
+            del fields[draw(st.sampled_from(sorted(fields)))]
+        elif kind == "extra":
+            fields[draw(st.sampled_from(["colour", "name", "1", "image2", "<<"]))] = draw(st.sampled_from(YAML_SPECIALS))
+        elif kind == "laughs":
+            prefix = BILLION_LAUGHS
+            fields[draw(st.sampled_from(ROS_FIELDS))] = draw(st.sampled_from(["*i", "[*i, 0, 0]", "[0, *i]"]))
+        elif kind == "document":
+            prefix, fields = "", {}
+            text = draw(st.sampled_from(["", "- 1\n- 2\n", "42\n", "~\n", "!!set {a, b}\n", "&a [*a]\n",
+                                         "image: a\n---\nimage: b\n", "[" * 300 + "]" * 300 + "\n"]))
+    if fields or prefix:
+        text = prefix + "".join(f"{k}: {v}\n" for k, v in fields.items())
+    raw = bytearray(text.encode("utf-8", "surrogatepass"))
+    if kind == "bytes" or draw(st.integers(0, 4)) == 0:
+        for _ in range(draw(st.integers(1, 4))):
+            position = draw(st.integers(0, len(raw)))
+            chunk = draw(st.one_of(st.binary(min_size=1, max_size=3),
+                                   st.sampled_from([b":", b"-", b"[", b"]", b"{", b"&a", b"*a", b"\t", b"\n", b"'",
+                                                    b'"', b"!!", b"#", b"\xff", b"\x00", b"\xef\xbb\xbf"])))
+            if draw(st.booleans()):
+                raw[position:position] = chunk
+            else:
+                raw[position:position + len(chunk)] = chunk
+    return bytes(raw), image, start, goal, bounds, False
+
+
+def check_image_map(world, start, goal, bounds, valid):
+    """The promises of an accepted image map; a valid one keeps the bounds and query it was drawn with."""
+    import math
+
+    assert isinstance(world, PolygonMap)
+    assert world.is_free(world.start) and world.is_free(world.goal) and world.start != world.goal
+    if valid:
+        assert world.start == start and world.goal == goal
+        assert all(math.isclose(a, b, rel_tol=1e-9, abs_tol=1e-9) for a, b in zip(world.bounds, bounds)), \
+            (world.bounds, bounds)
+
+
+def load_image_bytes(raw, suffix, start, goal, bounds, valid, directory):
+    path = Path(directory) / f"fuzz{suffix}"
+    path.write_bytes(raw)
+    try:
+        world = load_map(path, start=start, goal=goal)
+    except MapError as exc:
+        assert "fuzz" in str(exc) and len(str(exc)) < 2000, str(exc)[:2000]
+        return "refused"
+    check_image_map(world, start, goal, bounds, valid)
+    return "accepted"
+
+
+def load_yaml_bytes(raw, image, start, goal, bounds, valid, directory):
+    (Path(directory) / "fuzz.pgm").write_bytes(image)
+    path = Path(directory) / "fuzz.yaml"
+    path.write_bytes(raw)
+    try:
+        world = load_map(path, start=start, goal=goal)
+    except MapError as exc:
+        message = str(exc)
+        assert ("fuzz" in message or message.startswith("/")) and len(message) < 2000, message[:2000]  # names a file
+        return "refused"
+    check_image_map(world, start, goal, bounds, valid)
+    return "accepted"
+
+
 def check_map(world):
     """The promises of an accepted map."""
     assert isinstance(world, PolygonMap)
@@ -187,7 +397,8 @@ OUTCOMES = collections.defaultdict(collections.Counter)
 # loaded maps, so a loader that refuses everything fails, and so does a generator that stops making valid
 # maps. About half of each are left as drawn. Measured, one round (50 examples) with seed bases 0-15:
 # 40-90% of the dicts and 36-84% of the files valid. Arbitrary JSON values are refused (no minimum).
-MIN_VALID_SHARE = {"mutated dicts": 0.25, "mutated files": 0.25}
+MIN_VALID_SHARE = {"mutated dicts": 0.25, "mutated files": 0.25, "mutated images": 0.25,
+                   "mutated ROS YAML": 0.25}
 
 
 def _tally(target, outcome, valid):
@@ -219,6 +430,26 @@ def fuzz_files(directory):
     return fuzz_mutated_files
 
 
+def fuzz_images(directory):
+    @FUZZ_SETTINGS
+    @given(flagged_images())
+    def fuzz_mutated_images(case):
+        raw, suffix, start, goal, bounds, valid = case
+        _tally("mutated images", load_image_bytes(raw, suffix, start, goal, bounds, valid, directory), valid)
+
+    return fuzz_mutated_images
+
+
+def fuzz_ros_yaml(directory):
+    @FUZZ_SETTINGS
+    @given(flagged_ros_yaml())
+    def fuzz_mutated_ros_yaml(case):
+        raw, image, start, goal, bounds, valid = case
+        _tally("mutated ROS YAML", load_yaml_bytes(raw, image, start, goal, bounds, valid, directory), valid)
+
+    return fuzz_mutated_ros_yaml
+
+
 def shares(target):
     """(valid share, accepted share) of one generator's examples so far."""
     counts = OUTCOMES[target]
@@ -235,11 +466,12 @@ def check_shares():
 
 
 def run(seconds):
-    """Run the three generators for ``seconds`` in all; returns rounds per generator."""
+    """Run the five generators for ``seconds`` in all; returns rounds per generator."""
     OUTCOMES.clear()
     with tempfile.TemporaryDirectory() as directory:
         targets = {"mutated dicts": fuzz_mutated_dicts, "arbitrary JSON": fuzz_arbitrary_json,
-                   "mutated files": fuzz_files(directory)}
+                   "mutated files": fuzz_files(directory), "mutated images": fuzz_images(directory),
+                   "mutated ROS YAML": fuzz_ros_yaml(directory)}
         share = seconds / len(targets)
         return {name: run_for(share, target) for name, target in targets.items()}
 
