@@ -205,6 +205,9 @@ def _png_with_ihdr(raw, width, height, depth, colour, fix_crc):
 SIZES = st.one_of(st.integers(0, 20), st.sampled_from([4999, 5000, 5001, 100_000, 25_000_001, 2**31 - 1, 2**31,
                                                         2**32 - 1, 10**20]))
 
+HUGE_SIZES = st.sampled_from([(5001, 5001), (25_000_001, 1), (1, 25_000_001), (100_000, 100_000), (2**31 - 1, 2),
+                              (2**31 - 1, 2**31 - 1), (65_536, 65_536), (10**20, 10**20)])
+
 
 @st.composite
 def flagged_images(draw):
@@ -224,7 +227,7 @@ def flagged_images(draw):
         return raw, suffix, start, goal, bounds, True
     raw = bytearray(raw)
     for _ in range(draw(st.integers(1, 3))):
-        kind = draw(st.sampled_from(["truncate", "flip", "insert", "delete", "header", "header"]))
+        kind = draw(st.sampled_from(["truncate", "flip", "insert", "delete", "header"]))
         if kind == "truncate":
             del raw[draw(st.integers(0, len(raw))):]
         elif kind == "flip" and raw:
@@ -243,6 +246,12 @@ def flagged_images(draw):
         elif kind == "header":
             raw = bytearray(_png_with_ihdr(bytes(raw), draw(SIZES), draw(SIZES), draw(st.sampled_from([1, 2, 8, 16, 3])),
                                            draw(st.sampled_from([0, 2, 3, 4, 6, 5])), draw(st.booleans())))
+    if draw(st.integers(0, 2)) == 0:     # last, a header announcing more than MAX_PIXELS over the few bytes left
+        width, height = draw(HUGE_SIZES)
+        if suffix == ".pgm":
+            raw = bytearray(_pgm_bytes(values[:, :, 0] if values.ndim == 3 else values, width, height))
+        else:
+            raw = bytearray(_png_with_ihdr(_png_bytes(values), width, height, 8, 0, True))
     return bytes(raw), suffix, start, goal, bounds, False
 
 
@@ -330,14 +339,36 @@ def check_image_map(world, start, goal, bounds, valid):
             (world.bounds, bounds)
 
 
+def declared_pixels(path, suffix):
+    """Width x height as the file's header declares them (Pillow, its bomb check off, nothing decoded), or None."""
+    from PIL import Image
+
+    limit = Image.MAX_IMAGE_PIXELS
+    Image.MAX_IMAGE_PIXELS = None
+    try:
+        with Image.open(path, formats=["PPM" if suffix == ".pgm" else "PNG"]) as image:
+            return image.size[0] * image.size[1]
+    except Exception:        # the oracle's own reading; the loader's errors are checked below
+        return None
+    finally:
+        Image.MAX_IMAGE_PIXELS = limit
+
+
 def load_image_bytes(raw, suffix, start, goal, bounds, valid, directory):
+    from ptr_ompl.maps.images import MAX_PIXELS
+
     path = Path(directory) / f"fuzz{suffix}"
     path.write_bytes(raw)
+    declared = declared_pixels(path, suffix)
+    huge = declared is not None and declared > MAX_PIXELS
+    OUTCOMES["mutated images"]["headers above MAX_PIXELS"] += huge
     try:
         world = load_map(path, start=start, goal=goal)
     except MapError as exc:
         assert "fuzz" in str(exc) and len(str(exc)) < 2000, str(exc)[:2000]
+        assert not huge or "before decoding" in str(exc), f"{declared} pixels declared, not refused from the header: {exc}"
         return "refused"
+    assert not huge, f"{declared} pixels declared, above MAX_PIXELS, and loaded"
     check_image_map(world, start, goal, bounds, valid)
     return "accepted"
 
@@ -488,6 +519,8 @@ def main(argv=None):
         counts = OUTCOMES[name]
         total = counts["accepted"] + counts["refused"]
         print(f"{name}: accepted {counts['accepted']} of {total}, valid by construction {counts['must accept']}")
+    print(f"mutated images: {OUTCOMES['mutated images']['headers above MAX_PIXELS']} headers declared more than "
+          "MAX_PIXELS (each refused before decoding)")
     check_shares()
     return 0
 
