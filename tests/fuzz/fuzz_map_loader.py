@@ -427,7 +427,8 @@ OUTCOMES = collections.defaultdict(collections.Counter)
 # The mutated dicts and files must each be at least this share valid maps (each of which must load) and
 # loaded maps, so a loader that refuses everything fails, and so does a generator that stops making valid
 # maps. About half of each are left as drawn. Measured, one round (50 examples) with seed bases 0-15:
-# 40-90% of the dicts and 36-84% of the files valid. Arbitrary JSON values are refused (no minimum).
+# 40-90% of the dicts and 36-84% of the files valid; 52-90% of the images valid (and loaded), 36-78% of the
+# ROS YAML files valid and 38-80% loaded. Arbitrary JSON values are refused (no minimum).
 MIN_VALID_SHARE = {"mutated dicts": 0.25, "mutated files": 0.25, "mutated images": 0.25,
                    "mutated ROS YAML": 0.25}
 
