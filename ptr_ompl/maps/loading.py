@@ -89,6 +89,9 @@ def _load_file_or_name(name_or_path):
     path = _bundled_path(text) if "/" not in text and "\\" not in text else None
     if path is None:
         path = Path(name_or_path)
+        if path.suffix and path.suffix.lower() != ".json":
+            raise MapError(f"{path}: unsupported map format {path.suffix!r}; supported: .json, "
+                           f"{', '.join(IMAGE_MAP_SUFFIXES)}")
         if not path.is_file():
             raise MapError(f"map {text!r} is neither a bundled map "
                            f"({', '.join(bundled_map_names(images=True)) or 'none'}) nor an existing file")
