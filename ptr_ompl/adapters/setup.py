@@ -9,7 +9,7 @@ from ..errors import ParameterError, StateSpaceError
 from ..maps import PolygonMap, check_clearance
 from .validators import PolygonMotionValidator, PolygonValidityChecker
 
-__all__ = ["MAX_SEED", "seed_ompl", "make_simple_setup"]
+__all__ = ["MAX_SEED", "seed_ompl", "map_bounds", "make_simple_setup"]
 
 MAX_SEED = 2**32 - 2
 
@@ -37,6 +37,17 @@ def seed_ompl(seed):
 
 
 
+def map_bounds(world):
+    """``ob.RealVectorBounds(2)`` of ``world``'s rectangle (``world.bounds``): an R^2 or SE(2) space's bounds."""
+    bounds = ob.RealVectorBounds(2)
+    xmin, ymin, xmax, ymax = world.bounds
+    bounds.setLow(0, xmin)
+    bounds.setHigh(0, xmax)
+    bounds.setLow(1, ymin)
+    bounds.setHigh(1, ymax)
+    return bounds
+
+
 def make_simple_setup(world, clearance=0.0):
     """An ``og.SimpleSetup`` for ``world``: R^2 over its bounds, exact checkers, its start and goal.
 
@@ -48,13 +59,7 @@ def make_simple_setup(world, clearance=0.0):
         raise StateSpaceError(f"make_simple_setup needs a PolygonMap, not {type(world).__name__}")
     eps = check_clearance(clearance)
     space = ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    xmin, ymin, xmax, ymax = world.bounds
-    bounds.setLow(0, xmin)
-    bounds.setHigh(0, xmax)
-    bounds.setLow(1, ymin)
-    bounds.setHigh(1, ymax)
-    space.setBounds(bounds)
+    space.setBounds(map_bounds(world))
     ss = og.SimpleSetup(space)
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(PolygonValidityChecker(si, world, eps))

@@ -27,6 +27,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
+from ..adapters.setup import map_bounds
 from ..errors import ParameterError
 
 __all__ = ["CHECKERS", "DEFAULT_CHECKER", "DEFAULT_RESOLUTION", "DEFAULT_PLANNER", "RECHECK_FACTOR", "FINE_FACTOR",
@@ -144,13 +145,7 @@ def _footprint_test(world, robot):
 
 def _space(world, robot):
     space = ob.SE2StateSpace() if robot is not None else ob.RealVectorStateSpace(2)
-    bounds = ob.RealVectorBounds(2)
-    xmin, ymin, xmax, ymax = world.bounds
-    bounds.setLow(0, xmin)
-    bounds.setHigh(0, xmax)
-    bounds.setLow(1, ymin)
-    bounds.setHigh(1, ymax)
-    space.setBounds(bounds)
+    space.setBounds(map_bounds(world))
     return space
 
 

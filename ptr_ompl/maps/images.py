@@ -324,7 +324,7 @@ def load_image_source(data, path):
     (world coordinates) and the optional ``"step"`` and ``"unknown_free"`` are
     passed to :func:`load_image_map`. See ``docs/maps.md``.
     """
-    from .map_file import FORMAT_NAME, FORMAT_VERSION
+    from .map_file import check_format_version
 
     path = Path(path)
     where = path.name
@@ -336,11 +336,7 @@ def load_image_source(data, path):
     if extra:
         raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))} for an image source; allowed: "
                        f"{', '.join(IMAGE_SOURCE_REQUIRED + IMAGE_SOURCE_OPTIONAL)}")
-    if "format" in data and data["format"] != FORMAT_NAME:
-        raise MapError(f"{where}: format {_show(data['format'])} is not {FORMAT_NAME!r}")
-    if isinstance(data["version"], bool) or data["version"] != FORMAT_VERSION:
-        raise MapError(f"{where}: version {_show(data['version'])} is not supported; this ptr_ompl reads version "
-                       f"{FORMAT_VERSION}")
+    check_format_version(data, where, show=_show)
     image = data["image"]
     if not isinstance(image, str) or not image or Path(image).is_absolute():
         raise MapError(f"{where}: image {_show(image)} must be a path relative to the map file's folder")

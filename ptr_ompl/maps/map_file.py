@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import MapError
 
 __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "REQUIRED_FIELDS", "OPTIONAL_FIELDS", "read_map_json",
-           "check_map_fields", "format_map_json"]
+           "check_format_version", "check_map_fields", "format_map_json"]
 
 FORMAT_NAME = "ptr-ompl-map"
 FORMAT_VERSION = 1
@@ -63,6 +63,19 @@ def read_map_json(path):
     return data
 
 
+def check_format_version(data, where, *, show=repr):
+    """Raise a MapError unless ``data``'s optional ``format`` is this format's name and its ``version`` 1.
+
+    ``show`` writes the offending value into the message (image sources pass a shortened repr).
+    """
+    if "format" in data and data["format"] != FORMAT_NAME:
+        raise MapError(f"{where}: format {show(data['format'])} is not {FORMAT_NAME!r}")
+    version = data["version"]
+    if isinstance(version, bool) or version != FORMAT_VERSION:
+        raise MapError(f"{where}: version {show(version)} is not supported; this ptr_ompl reads version "
+                       f"{FORMAT_VERSION}")
+
+
 def check_map_fields(data, where):
     """Raise a MapError unless ``data`` is a dict with the format's fields, name and version."""
     if not isinstance(data, dict):
@@ -75,12 +88,7 @@ def check_map_fields(data, where):
     if extra:
         raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))}; "
                        f"allowed: {', '.join(REQUIRED_FIELDS + OPTIONAL_FIELDS)}")
-    if "format" in data and data["format"] != FORMAT_NAME:
-        raise MapError(f"{where}: format {data['format']!r} is not {FORMAT_NAME!r}")
-    version = data["version"]
-    if isinstance(version, bool) or version != FORMAT_VERSION:
-        raise MapError(f"{where}: version {version!r} is not supported; this ptr_ompl reads version "
-                       f"{FORMAT_VERSION}")
+    check_format_version(data, where, show=repr)
     if not isinstance(data["obstacles"], list):
         raise MapError(f"{where}: obstacles {data['obstacles']!r} must be a list of polygons")
 
