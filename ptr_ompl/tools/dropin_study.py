@@ -87,6 +87,36 @@ def _segments_ok(si, xy):
     return ok
 
 
+def _measure(name, methods, inputs, si, counter, fine, exact_free, seed_base, report):
+    """One row per method on the planned ``inputs``: calls, lengths, times and re-check failures.
+
+    ``fine`` is the 10x finer space, ``exact_free(xy)`` the exact check of a result. Every method sees
+    the same OMPL random stream per trial (``seed_base + trial``: simplifyMax is randomized).
+    """
+    rows = []
+    for method in methods:
+        row = dict(map=name, method=method, calls=[], lengths=[], seconds=[], own_fail=0, fine_fail=0,
+                   exact_fail=0, paths=len(inputs))
+        for trial, xy in enumerate(inputs):
+            seed_ompl((seed_base + trial) % 1_000_000)
+            path = path_from_array(si, xy)
+            counter.calls = 0
+            start = time.perf_counter()
+            _run_method(si, path, method)
+            row["seconds"].append(time.perf_counter() - start)
+            row["calls"].append(counter.calls)
+            out = path_to_array(path)
+            del path
+            row["lengths"].append(_path_length(out))
+            row["own_fail"] += not _segments_ok(si, out)
+            row["fine_fail"] += not _segments_ok(fine, out)
+            row["exact_fail"] += not exact_free(out)
+        rows.append(row)
+        if report is not None:
+            report(row)
+    return rows
+
+
 def run_study(*, trials=20, seed=0, maps=None, methods=METHODS, resolution=DEFAULT_RESOLUTION,
               time_limit=2.0, report=None):
     """One row per (map, method): calls, lengths, times and re-check failures (lists, one entry per trial).
@@ -103,27 +133,8 @@ def run_study(*, trials=20, seed=0, maps=None, methods=METHODS, resolution=DEFAU
         inputs = [xy for xy in inputs if xy is not None]
         si, counter = counted_space_information(world, resolution)
         fine, _ = counted_space_information(world, resolution / RECHECK_FACTOR)
-        for method in methods:
-            row = dict(map=name, method=method, calls=[], lengths=[], seconds=[], own_fail=0, fine_fail=0,
-                       exact_fail=0, paths=len(inputs))
-            for trial, xy in enumerate(inputs):
-                # every method sees the same OMPL random stream per trial (simplifyMax is randomized)
-                seed_ompl((seed * 7919 + 1000 * maps.index(name) + trial) % 1_000_000)
-                path = path_from_array(si, xy)
-                counter.calls = 0
-                start = time.perf_counter()
-                _run_method(si, path, method)
-                row["seconds"].append(time.perf_counter() - start)
-                row["calls"].append(counter.calls)
-                out = path_to_array(path)
-                del path
-                row["lengths"].append(_path_length(out))
-                row["own_fail"] += not _segments_ok(si, out)
-                row["fine_fail"] += not _segments_ok(fine, out)
-                row["exact_fail"] += not world.path_free(out)
-            rows.append(row)
-            if report is not None:
-                report(row)
+        rows += _measure(name, methods, inputs, si, counter, fine, world.path_free,
+                         seed * 7919 + 1000 * maps.index(name), report)
     return rows
 
 
@@ -211,26 +222,8 @@ def run_mazes(*, mazes=4, trials=10, seed=0, methods=METHODS, cells=9, corridor=
         seed_ompl(seed * 31 + m)
         inputs = [_plan_maze(si, start, goal, time_limit) for _ in range(trials)]
         inputs = [xy for xy in inputs if xy is not None]
-        for method in methods:
-            row = dict(map=name, method=method, calls=[], lengths=[], seconds=[], own_fail=0, fine_fail=0,
-                       exact_fail=0, paths=len(inputs))
-            for trial, xy in enumerate(inputs):
-                seed_ompl((seed * 7919 + 1000 * (m + 10) + trial) % 1_000_000)
-                path = path_from_array(si, xy)
-                counter.calls = 0
-                start_t = time.perf_counter()
-                _run_method(si, path, method)
-                row["seconds"].append(time.perf_counter() - start_t)
-                row["calls"].append(counter.calls)
-                out = path_to_array(path)
-                del path
-                row["lengths"].append(_path_length(out))
-                row["own_fail"] += not _segments_ok(si, out)
-                row["fine_fail"] += not _segments_ok(fine, out)
-                row["exact_fail"] += not _pixel_path_free(free, out)
-            rows.append(row)
-            if report is not None:
-                report(row)
+        rows += _measure(name, methods, inputs, si, counter, fine, lambda xy: _pixel_path_free(free, xy),
+                         seed * 7919 + 1000 * (m + 10), report)
     return rows
 
 
