@@ -160,6 +160,27 @@ def test_summaries_and_targets_from_hand_made_trials():
     assert "time 7.3% of RRT" in text and "NOT met" in text
 
 
+def test_taut_columns_skip_trials_whose_raw_path_has_no_taut_string():
+    # With --checker discrete a raw path may collide exactly: its taut string is NaN, and it must not
+    # turn the whole column into NaN (it did) nor count as 'not below' in the <taut share.
+    runs = [
+        {"trial": 0, "seed": 0, "solved": True, "homotopic_length": 80.0, "RRT": _record(100.0, 10.0, 11, 50),
+         "methods": {"other": _record(70.0, 1.5, 2, 4)}},
+        {"trial": 1, "seed": 1, "solved": True, "homotopic_length": math.nan, "RRT": _record(120.0, 20.0, 21, 80),
+         "methods": {"other": _record(110.0, 1.5, 2, 4)}},
+    ]
+    entry = summarize_map(runs, ("other",), optimal_length=50.0)
+    other = entry["methods"]["other"]
+    assert other["homotopic_gap_pct_mean"] == pytest.approx(100 * (70 / 80 - 1))
+    assert other["below_homotopic_fraction"] == 1.0 and other["taut_trials"] == 1
+    assert entry["homotopic_length_mean"] == 80.0 and entry["taut_trials"] == 1
+    entry["units"] = "m"
+    text = format_tables({"config": {"trials": 2, "seed": 0, "rope_delta": "x", "simplify_time": 0.0},
+                          "maps": {"hand": entry}})
+    assert "mean taut string of the raw paths 80.0 m (1 of 2 raw paths valid exactly)" in text
+    assert "Path length (m)" in text and "px" not in text
+
+
 def test_methods_are_checked_and_seeded_independently():
     names = available_methods()
     assert names[0] == "PTR" and set(OMPL_METHODS) <= set(names)

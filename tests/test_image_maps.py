@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 from PIL import Image
 
-from ptr_ompl import MapError, load_map
+from ptr_ompl import MapError, PolygonMap, load_map
 from ptr_ompl.maps.images import load_image_map
 from ptr_ompl.maps.raster import maze_grid, pixel_to_world
 
@@ -78,6 +78,10 @@ def test_ros_round_trip_with_an_offset_origin_and_resolution_005(tmp_path):
     r, c = np.argwhere(grid)[0]
     assert not world.is_free((-1.5 + (c + 0.5) * 0.05, 2.25 + (30 - r - 0.5) * 0.05))
     assert load_image_map(tmp_path / "m.yaml", start=start, goal=goal, unknown_free=True).is_free(centres[5 * 40 + 5])
+    # ROS maps are in metres; the unit survives the JSON format, a bare image is in pixels
+    assert world.units == "m" and PolygonMap.from_dict(world.to_dict()).units == "m"
+    Image.fromarray(values).save(tmp_path / "m.png")
+    assert load_map(tmp_path / "m.png", start=(0.5, 0.5), goal=(39.5, 29.5)).units == "px"
 
 
 def test_negate_swaps_the_meaning_of_dark(tmp_path):

@@ -268,3 +268,17 @@ def test_origin_and_pinches_move_the_map_and_block_the_corner(tmp_path):
     again = PolygonMap.from_file(tmp_path / "pinch.json")
     assert again.pinches == world.pinches and again.origin == world.origin
     assert not again.segment_free((-5, 5), (5, -5))
+
+
+@pytest.mark.parametrize("units", ["", "m/s", "metre s", 5, None, "x" * 17, "µm"])
+def test_a_unit_name_must_be_1_to_16_ascii_letters(units):
+    with pytest.raises(MapError, match="units .* must be a unit name of 1 to 16 ASCII letters"):
+        PolygonMap(10, 10, [], (1, 1), (9, 9), units=units)
+
+
+def test_units_default_to_px_and_round_trip_through_the_file(tmp_path):
+    world = PolygonMap(10, 10, [], (1, 1), (9, 9))
+    assert world.units == "px" and "units" not in world.to_dict()
+    PolygonMap(10, 10, [], (1, 1), (9, 9), units="ft").to_file(tmp_path / "ft.json")
+    assert json.loads((tmp_path / "ft.json").read_text())["units"] == "ft"
+    assert PolygonMap.from_file(tmp_path / "ft.json").units == "ft"

@@ -39,12 +39,12 @@ def save_paths_figure(world, run, filename, *, name):
     left, right = figure.subplots(1, 2)
     rrt_length = run["RRT"]["length"]
     plot_map(world, left)
-    plot_path(paths["RRT"], left, label=f"RRT {rrt_length:.0f} px", **_RAW_STYLE)
+    plot_path(paths["RRT"], left, label=f"RRT {rrt_length:.0f} {world.units}", **_RAW_STYLE)
     left.set_title(f"(a) RRT, trial {run['trial']}")
     plot_map(world, right)
     plot_path(paths["RRT"], right, label="RRT", **_FAINT_STYLE)
     if paths.get("PTR") is not None:
-        plot_path(paths["PTR"], right, label=f"PTR {run['methods']['PTR']['length']:.0f} px", **_PTR_STYLE)
+        plot_path(paths["PTR"], right, label=f"PTR {run['methods']['PTR']['length']:.0f} {world.units}", **_PTR_STYLE)
     right.set_title("(b) RRT + PTR")
     for ax in (left, right):
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
@@ -108,7 +108,7 @@ def save_scatter_figure(entry, filename, *, name, planner="RRT"):
     _reference_lines(ax, entry)
     ax.set_xscale("log")
     ax.set_xlabel(f"median time per path (ms, log scale; {planner}: planning time)")
-    ax.set_ylabel("mean path length (px)")
+    ax.set_ylabel(f"mean path length ({entry.get('units', 'px')})")
     ax.set_title(f"{name}: {entry['trials'] - entry['failures']} solved trials")
     return _finish(figure, ax, filename)
 
@@ -126,7 +126,7 @@ def save_calls_figure(entry, filename, *, name, planner="RRT", checker="exact"):
     _reference_lines(ax, entry)
     ax.set_xscale("log")
     ax.set_xlabel("mean state-validity calls per path (log scale; 0 drawn at 0.5)")
-    ax.set_ylabel("mean path length (px)")
+    ax.set_ylabel(f"mean path length ({entry.get('units', 'px')})")
     ax.set_title(f"{name}, --checker {checker}: length against validity calls")
     return _finish(figure, ax, filename)
 
@@ -158,7 +158,7 @@ def save_budget_figure(entry, filename, *, name):
     if finite:
         ax.set_xticks([*finite, unlimited_x], [*map(str, finite), "unlimited"])
     ax.set_xlabel("max_checks budget (log scale)")
-    ax.set_ylabel("mean path length (px)")
+    ax.set_ylabel(f"mean path length ({entry.get('units', 'px')})")
     ax.set_title(f"{name}: length against the check budget")
     return _finish(figure, ax, filename)
 

@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .report import PAPER_TABLES, map_targets, versus_ptr
+from .report import PAPER_TABLES, map_targets, taut_share_text, versus_ptr
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 
@@ -30,10 +30,11 @@ def _pct(value):
 
 def _paper_rows(name, entry):
     rrt, ptr = entry["methods"]["RRT"], entry["methods"].get("PTR")
+    units = entry.get("units", "px")
     paper = PAPER_TABLES.get(name)
     rows = ["| | RRT (ours) | RRT + PTR (ours) | RRT (paper) | RRT + PTR (paper) |", "|---|---:|---:|---:|---:|"]
     if ptr is None or not ptr["trials"]:
-        return rows + [f"| Path length (px) | {_f(rrt['length_mean'], '.0f')} (100%) | - | - | - |"]
+        return rows + [f"| Path length ({units}) | {_f(rrt['length_mean'], '.0f')} (100%) | - | - | - |"]
     length_share = 100 * ptr["length_mean"] / rrt["length_mean"]
     combined = entry["rrt_plus_ptr_time_ms_mean"]
     time_share = 100 * combined / rrt["time_ms_mean"]
@@ -44,7 +45,7 @@ def _paper_rows(name, entry):
                  f"({100 * paper['ptr_time_ms'] / paper['rrt_time_ms']:.0f}%)"
     else:
         p_length = p_time = "- | -"
-    rows.append(f"| Path length (px) | {rrt['length_mean']:.0f} (100%) | {ptr['length_mean']:.0f} "
+    rows.append(f"| Path length ({units}) | {rrt['length_mean']:.0f} (100%) | {ptr['length_mean']:.0f} "
                 f"({length_share:.0f}%) | {p_length} |")
     rows.append(f"| Planning time (ms) | {rrt['time_ms_mean']:.1f} (100%) | {combined:.1f} ({time_share:.0f}%) "
                 f"| {p_time} |")
@@ -52,7 +53,7 @@ def _paper_rows(name, entry):
 
 
 def _method_rows(entry):
-    rows = ["| method | length (px) | sd | % RRT | % optimum | gap to taut string | below taut | "
+    rows = [f"| method | length ({entry.get('units', 'px')}) | sd | % RRT | % optimum | gap to taut string | below taut | "
             "time median (ms) | time mean (ms) | time / RRT (median) | states | motion checks | valid | "
             "validity calls | valid (own checker) | collides at 10x | vs PTR |",
             "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
@@ -113,12 +114,12 @@ def format_markdown(result, *, command, discussion=None):
         + f"; time limit {config['time_limit']:g} s per trial (an approximate "
         "solution is a failure and never averaged in). Every post-processor gets its own copy of the same raw "
         f"path. ropeShortcutPath delta: {config['rope_delta']} "
-        f"({', '.join(f'{k} {v:g} px' for k, v in config['rope_delta_px'].items())}); simplify budget "
+        f"({', '.join(f'{k} {v:g} ' + config.get('map_units', {}).get(k, 'px') for k, v in config['rope_delta_px'].items())}); simplify budget "
         f"{config['simplify_time']:g} s. Times are the method's own time (RRT: planning time) on a shared "
         "machine; lengths and paths are reproducible from the seed, times are not.",
         "",
         "Parameters of OMPL's methods. `ropeShortcutPath(path, delta)` cuts the path into pieces of length "
-        "`delta`, in the state space's absolute units (OMPL's default 1.0 would be 1 px here), and then tries "
+        "`delta`, in the state space's absolute units (OMPL's default 1.0 would be 1 px on the polygon maps), and then tries "
         "to connect every piece to every later one, so its cost grows about with (path length / delta)^2; "
         "half the map's step keeps a 100-trial run within minutes. The cost of another delta is measured by "
         "`ptr-ompl bench --methods ropeShortcutPath --trials 3 --rope-delta 5`. `simplify(path, maxTime)` "
@@ -140,8 +141,8 @@ def format_markdown(result, *, command, discussion=None):
             f"## {name}",
             "",
             f"{entry['trials']} trials, {entry['failures']} failure(s); exact optimum "
-            f"{_f(entry['optimal_length'], '.1f')} px; mean taut string of the raw paths "
-            f"{_f(entry['homotopic_length_mean'], '.1f')} px.",
+            f"{_f(entry['optimal_length'], '.1f')} {entry.get('units', 'px')}; mean taut string of the raw paths "
+            f"{_f(entry['homotopic_length_mean'], '.1f')} {entry.get('units', 'px')}{taut_share_text(entry)}.",
             "",
             "The paper's table (means; the RRT + PTR time includes RRT's planning time, as in the paper):",
             "",

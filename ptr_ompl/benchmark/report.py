@@ -17,6 +17,7 @@ __all__ = [
     "TARGET_CHECKS_PER_WAYPOINT",
     "TARGET_LENGTH_SHARE",
     "summarize_map",
+    "taut_share_text",
     "format_tables",
     "format_map_tables",
     "map_targets",
@@ -83,9 +84,12 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
     checks = _numbers(records, ok, "checks")
     waypoints = np.array([raw_states[k] for k in ok], dtype=float)
     taut = np.array([homotopic[k] for k in ok], dtype=float)
+    # The taut string is defined only for a raw path valid under the exact check (with --checker
+    # discrete some are not): the taut columns are over the trials that have one.
+    has_taut = np.isfinite(taut)
     with np.errstate(divide="ignore", invalid="ignore"):
         ratio = time_ms / rrt_time
-        gap = 100.0 * (length / taut - 1.0)
+        gap = 100.0 * (length[has_taut] / taut[has_taut] - 1.0)
     summary = {
         "trials": len(ok),
         "errors": sum(1 for r in records if r is not None and "error" in r),
@@ -108,7 +112,9 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "collides_10x_fraction": _flag_mean(records, ok, "collides_10x"),
         "skipped": sum(1 for r in records if r is not None and "skipped" in r),
         "homotopic_gap_pct_mean": _mean(gap),
-        "below_homotopic_fraction": _mean((length < taut * (1.0 - _HOMOTOPIC_TOLERANCE)).astype(float)),
+        "below_homotopic_fraction": _mean((length[has_taut] < taut[has_taut] * (1.0 - _HOMOTOPIC_TOLERANCE))
+                                          .astype(float)),
+        "taut_trials": int(has_taut.sum()),
     }
     inputs = [records[k]["input_checks"] for k in ok if "input_checks" in records[k]]
     if inputs:
@@ -168,7 +174,8 @@ def summarize_map(runs, methods, optimal_length):
         "trials": len(runs),
         "failures": len(runs) - len(solved),
         "failed_trials": [r["trial"] for r in runs if not r["solved"]],
-        "homotopic_length_mean": _mean(np.array(homotopic, dtype=float)),
+        "homotopic_length_mean": _mean(np.array([h for h in homotopic if math.isfinite(h)], dtype=float)),
+        "taut_trials": sum(1 for h in homotopic if math.isfinite(h)),
         "rrt_plus_ptr_time_ms_mean": _mean(np.array(combined, dtype=float)),
         "methods": summaries,
     }
@@ -213,13 +220,14 @@ def _targets_line(name, entry):
 
 def _paper_table(name, entry):
     rrt, ptr = entry["methods"]["RRT"], entry["methods"].get("PTR")
+    length_label = f"Path length ({entry.get('units', 'px')})"
     rows = [f"{'':20s}{'RRT':>18s}{'RRT + PTR':>18s}"]
     if ptr is None or not ptr["trials"]:
-        rows.append(f"{'Path length (px)':20s}{rrt['length_mean']:12.0f} (100%){'-':>18s}")
+        rows.append(f"{length_label:20s}{rrt['length_mean']:12.0f} (100%){'-':>18s}")
         rows.append(f"{'Planning time (ms)':20s}{rrt['time_ms_mean']:12.1f} (100%){'-':>18s}")
         return rows
     combined = entry["rrt_plus_ptr_time_ms_mean"]
-    rows.append(f"{'Path length (px)':20s}{rrt['length_mean']:12.0f} (100%)"
+    rows.append(f"{length_label:20s}{rrt['length_mean']:12.0f} (100%)"
                 f"{ptr['length_mean']:12.0f} ({100 * ptr['length_mean'] / rrt['length_mean']:3.0f}%)")
     rows.append(f"{'Planning time (ms)':20s}{rrt['time_ms_mean']:12.1f} (100%)"
                 f"{combined:12.1f} ({100 * combined / rrt['time_ms_mean']:3.0f}%)")
@@ -302,13 +310,21 @@ def _budget_table(entry):
     return rows
 
 
+def taut_share_text(entry):
+    """'' when every solved trial's raw path has a taut string, else ' (N of M raw paths valid exactly)'."""
+    solved = entry["trials"] - entry["failures"]
+    have = entry.get("taut_trials", solved)
+    return "" if have == solved else f" ({have} of {solved} raw paths valid exactly)"
+
+
 def format_map_tables(name, entry, planner="RRT"):
     """The paper's table, the extended table and the targets line of one map, as text."""
     failures = entry["failures"]
+    units = entry.get("units", "px")
     head = (f"== {name}: {entry['trials']} trials, {failures} failure(s)"
             f"{' (trials ' + ', '.join(map(str, entry['failed_trials'])) + ')' if failures else ''}; "
-            f"optimum {_fmt(entry['optimal_length'], '.1f')} px; mean taut string of the raw paths "
-            f"{_fmt(entry['homotopic_length_mean'], '.1f')} px ==")
+            f"optimum {_fmt(entry['optimal_length'], '.1f')} {units}; mean taut string of the raw paths "
+            f"{_fmt(entry['homotopic_length_mean'], '.1f')} {units}{taut_share_text(entry)} ==")
     rows = [head, ""]
     rows += _paper_table(name, entry)
     rows += ["", *_extended_table(entry, planner), "", _targets_line(name, entry)]
@@ -319,8 +335,9 @@ def format_map_tables(name, entry, planner="RRT"):
 
 
 _LEGEND = (
-    "length: mean px (sd: sample std) over solved trials; %RRT: mean length / RRT's mean length; "
-    "%opt: / the exact shortest path; taut gap: mean of (length / taut string of that trial's raw path - 1); "
+    "length: mean, in the map's units (sd: sample std) over solved trials; %RRT: mean length / RRT's mean length; "
+    "%opt: / the exact shortest path; taut gap: mean of (length / taut string of that trial's raw path - 1), over "
+    "the trials whose raw path is valid exactly (the taut string needs one); "
     "<taut: trials shorter than the taut string (the method left the raw path's homotopy class); "
     "ms: the method's own time (RRT: planning time); xRRT: median over trials of time / that trial's "
     "planning time; checks: motion checks spent (ptr_ompl's post-processors: including validating "

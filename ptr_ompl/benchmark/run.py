@@ -235,6 +235,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
         entry = summarize_map(map_runs, chosen, optimal[name])
         entry["map"] = world.to_dict()
+        entry["units"] = world.units
         entry["runs"] = map_runs
         if budgets:
             entry["budget"] = summarize_budget(map_runs)
@@ -285,6 +286,7 @@ def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, r
         "maps": [name for name, _ in worlds],
         "map_files": {name: str(world.source) if world.source is not None else None for name, world in worlds},
         "map_steps": {name: world.step for name, world in worlds},
+        "map_units": {name: world.units for name, world in worlds},
         "trials": trials,
         "seed": seed,
         "seeding": "trial k: ptr_ompl seed seed + k, i.e. ompl.util.RNG.setSeed(seed + k + 1) before the "

@@ -247,7 +247,7 @@ def _need_point(value, label, where):
 
 
 def polygon_map_from_grid(occupied, *, start, goal, origin=(0.0, 0.0), resolution=1.0, flip_y=False,
-                          step=None, name=None, description="", source=None):
+                          step=None, name=None, description="", source=None, units="px"):
     """A :class:`PolygonMap` whose obstacles are the occupied pixels of ``occupied`` (H x W, True = occupied).
 
     Start and goal are checked against the pixels first, so an error names
@@ -275,7 +275,7 @@ def polygon_map_from_grid(occupied, *, start, goal, origin=(0.0, 0.0), resolutio
         step = max(raster.width, raster.height) / 20.0
     world = PolygonMap.from_obstacle_region(raster.width, raster.height, raster.region, start, goal, step=step,
                                             name=name, description=description, source=source,
-                                            origin=(x0, y0), pinches=raster.pinches)
+                                            origin=(x0, y0), pinches=raster.pinches, units=units)
     world.raster = RasterGrid(grid, (x0, y0), float(resolution), bool(flip_y))
     return world
 
@@ -305,7 +305,7 @@ def load_image_map(path, *, start=None, goal=None, step=None, unknown_free=False
         grid = ros_occupancy(pixels, negate=negate, occupied_thresh=occ, free_thresh=free,
                              unknown_free=unknown_free)
         return polygon_map_from_grid(grid, start=start, goal=goal, origin=origin, resolution=resolution,
-                                     flip_y=True, step=step, name=name, source=path.name)
+                                     flip_y=True, step=step, name=name, source=path.name, units="m")
     if suffix in IMAGE_SUFFIXES:
         grid = image_occupancy(read_image(path))
         return polygon_map_from_grid(grid, start=start, goal=goal, step=step, name=name, source=path.name)

@@ -20,7 +20,7 @@ __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "REQUIRED_FIELDS", "OPTIONAL_FIELDS"
 FORMAT_NAME = "ptr-ompl-map"
 FORMAT_VERSION = 1
 REQUIRED_FIELDS = ("version", "width", "height", "start", "goal", "obstacles")
-OPTIONAL_FIELDS = ("format", "name", "description", "step", "origin", "pinches")
+OPTIONAL_FIELDS = ("format", "name", "description", "step", "origin", "pinches", "units")
 
 
 def read_map_json(path):

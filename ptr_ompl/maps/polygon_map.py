@@ -28,6 +28,7 @@ from __future__ import annotations
 
 import copy
 import math
+import re
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +53,7 @@ DEFAULT_STEP = 30.0
 MIN_MAP_SIZE = 1e-6
 MAX_MAP_SIZE = 1e9
 
+_UNITS = re.compile(r"[A-Za-z]{1,16}")
 _NAN_ALLOW = np.intc(0)  # shapely.lib's code for HandleNaN.allow
 
 
@@ -90,6 +92,9 @@ class PolygonMap:
         Blocked points: a point or segment touching one is never free (with
         any clearance). Raster maps put one where two occupied pixels touch
         only at a corner (see :mod:`ptr_ompl.maps.raster`); empty by default.
+    units : str, keyword-only
+        The name of the map's length unit (default ``"px"``; ROS YAML maps are
+        in ``"m"``). Only tables and figures use it; nothing is rescaled.
 
     Examples
     --------
@@ -113,8 +118,8 @@ class PolygonMap:
     raster = None
 
     def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
-                 description="", source=None, origin=(0.0, 0.0), pinches=()):
-        where = self._init_header(width, height, step, name, description, source, origin)
+                 description="", source=None, origin=(0.0, 0.0), pinches=(), units="px"):
+        where = self._init_header(width, height, step, name, description, source, origin, units)
         if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
             raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
         polygons, records = [], []
@@ -128,7 +133,7 @@ class PolygonMap:
 
     @classmethod
     def from_obstacle_region(cls, width, height, region, start, goal, *, step=DEFAULT_STEP, name=None,
-                             description="", source=None, origin=(0.0, 0.0), pinches=()):
+                             description="", source=None, origin=(0.0, 0.0), pinches=(), units="px"):
         """A map whose obstacle region is one valid shapely (Multi)Polygon, holes allowed.
 
         The fast path for raster maps (:mod:`ptr_ompl.maps.images`): the
@@ -136,7 +141,7 @@ class PolygonMap:
         re-unioning it; its polygons (with their holes) are :attr:`obstacles`.
         """
         self = cls.__new__(cls)
-        where = self._init_header(width, height, step, name, description, source, origin)
+        where = self._init_header(width, height, step, name, description, source, origin, units)
         if not isinstance(region, (shapely.Polygon, shapely.MultiPolygon)):
             raise MapError(f"{where}: the obstacle region must be a Polygon or MultiPolygon")
         if not region.is_empty:
@@ -152,7 +157,7 @@ class PolygonMap:
         self._init_query(start, goal, where)
         return self
 
-    def _init_header(self, width, height, step, name, description, source, origin):
+    def _init_header(self, width, height, step, name, description, source, origin, units):
         where = str(source) if source is not None else (name or "map")
         self.width = number(width, "width", where)
         self.height = number(height, "height", where)
@@ -178,6 +183,9 @@ class PolygonMap:
         self.origin = as_point(origin, "origin", where)
         if not all(abs(v) <= MAX_MAP_SIZE for v in self.origin):
             raise MapError(f"{where}: origin {self.origin} must lie within {MAX_MAP_SIZE:g} of (0, 0)")
+        if not (isinstance(units, str) and _UNITS.fullmatch(units)):
+            raise MapError(f"{where}: units {units!r} must be a unit name of 1 to 16 ASCII letters, such as 'px' or 'm'")
+        self.units = units
         return where
 
     def _init_geometry(self, polygons, records, union, pinches, where):
@@ -432,6 +440,8 @@ class PolygonMap:
         data.update({"width": self.width, "height": self.height, "step": self.step})
         if self.origin != (0.0, 0.0):
             data["origin"] = list(self.origin)
+        if self.units != "px":
+            data["units"] = self.units
         data.update({"start": list(self.start), "goal": list(self.goal)})
         if self.pinches:
             data["pinches"] = [list(p) for p in self.pinches]
@@ -449,7 +459,8 @@ class PolygonMap:
         return cls(data["width"], data["height"], data["obstacles"], data["start"], data["goal"],
                    step=data.get("step", DEFAULT_STEP), name=data.get("name"),
                    description=data.get("description", ""), source=source,
-                   origin=data.get("origin", (0.0, 0.0)), pinches=data.get("pinches", ()))
+                   origin=data.get("origin", (0.0, 0.0)), pinches=data.get("pinches", ()),
+                   units=data.get("units", "px"))
 
     @classmethod
     def from_file(cls, path):
