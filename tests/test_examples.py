@@ -111,3 +111,35 @@ def test_algorithm_doc_examples_hold():
                             timeout=TIMEOUT, cwd=EXAMPLES.parent)
     assert result.returncode == 0, result.stdout + result.stderr
     assert result.stdout == "" and result.stderr == "", result.stdout + result.stderr
+
+
+PIXEL_ROW = re.compile(r"^(RRT|OMPL simplifyMax|ptr_ompl PTR|ptr_ompl TautDropIn) +(-|\d+) +([0-9.]+) +(\d+)  (\w+)$",
+                       re.MULTILINE)
+
+
+def test_pixel_checker_shortens_an_rrt_path_through_the_users_own_checker():
+    result = run_example("pixel_checker.py", "--seed", "1")
+    rows = {name: (calls, float(length), int(states), valid == "True")
+            for name, calls, length, states, valid in PIXEL_ROW.findall(result.stdout)}
+    assert set(rows) == {"RRT", "OMPL simplifyMax", "ptr_ompl PTR", "ptr_ompl TautDropIn"}, result.stdout
+    raw_length = rows["RRT"][1]
+    for name, (calls, length, states, valid) in rows.items():
+        if not name.startswith("OMPL"):             # OMPL's simplifyMax may return an invalid path
+            assert valid and length <= raw_length + 1e-9, result.stdout
+        if name != "RRT":
+            assert int(calls) > 0, result.stdout        # counted in the user's checker, not by ptr_ompl
+    assert rows["ptr_ompl TautDropIn"][1] < rows["ptr_ompl PTR"][1], result.stdout
+
+
+def test_pixel_checker_refuses_a_start_on_an_occupied_pixel(tmp_path):
+    from PIL import Image
+
+    image = tmp_path / "wall.ppm"
+    pixels = Image.new("RGB", (20, 10), (255, 255, 255))
+    for y in range(10):
+        pixels.putpixel((10, y), (0, 0, 0))
+    pixels.save(image)
+    result = subprocess.run([sys.executable, str(EXAMPLES / "pixel_checker.py"), "--image", str(image),
+                             "--start", "10.5", "3", "--goal", "15", "3"], capture_output=True, text=True,
+                            timeout=TIMEOUT)
+    assert result.returncode == 2 and "start (10.5, 3) lies on an occupied pixel" in result.stderr
