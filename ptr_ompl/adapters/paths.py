@@ -94,11 +94,15 @@ def read_planar_path(si, path):
         return np.zeros((0, 2))
     dimension = _check_dimension(si, path)
     _check_type(si, states[0], 0)
-    xy = np.array([[s[0], s[1]] for s in states], dtype=float)
+    # One flat list of Python floats, then one array: numpy's per-row conversion costs more than
+    # the OMPL reads on a 20-state path (measured ~65 -> ~35 us on map3's RRT paths).
+    flat = [value for s in states for value in (s[0], s[1])]
     del states
-    bad = np.flatnonzero(~np.isfinite(xy).all(axis=1))
-    if bad.size:
-        raise PathError(f"state {int(bad[0])} of the path has a NaN or infinite value; a path must be finite")
+    xy = np.array(flat, dtype=float).reshape(-1, 2)
+    if not math.isfinite(sum(flat)):     # NaN or inf, or finite values whose sum overflows: look closer
+        bad = np.flatnonzero(~np.isfinite(xy).all(axis=1))
+        if bad.size:
+            raise PathError(f"state {int(bad[0])} of the path has a NaN or infinite value; a path must be finite")
     if not dimension:
         length = float(np.hypot(*np.diff(xy, axis=0).T).sum())
         if not math.isclose(length, path.length(), rel_tol=1e-9, abs_tol=1e-12):
@@ -122,8 +126,15 @@ def path_from_array(si, points):
     """A new ``og.PathGeometric`` on ``si`` through the given RealVector coordinates."""
     path = og.PathGeometric(si)
     state = si.allocState()
-    for row in np.asarray(points, dtype=float):
+    rows = np.asarray(points, dtype=float).tolist()     # Python floats: assigning numpy scalars costs more
+    if rows and len(rows[0]) == 2:
+        for x, y in rows:
+            state[0] = x
+            state[1] = y
+            path.append(state)        # append clones the state
+        return path
+    for row in rows:
         for k, value in enumerate(row):
-            state[k] = float(value)
-        path.append(state)            # append clones the state
+            state[k] = value
+        path.append(state)
     return path
