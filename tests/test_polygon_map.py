@@ -129,6 +129,27 @@ def test_vectorized_segment_test_matches_the_rule(obs, data):
     assert list(w.pairs_free(np.stack([a, b], axis=1).reshape(-1, 2), pairs)) == want
 
 
+@settings(max_examples=80, deadline=None)
+@given(obs=obstacles(), data=st.data())
+def test_whole_polyline_test_agrees_with_its_segments(obs, data):
+    # the post-processors validate an input path with one predicate on the whole polyline
+    w = probe_world(obs)
+    coord = st.floats(-5, 105, allow_nan=False).map(lambda v: round(v, 1))
+    corners = [v for o in obs for v in o]
+    point = st.one_of(st.tuples(coord, coord), st.sampled_from(corners)) if corners else st.tuples(coord, coord)
+    xy = np.array(data.draw(st.lists(point, min_size=2, max_size=12)), dtype=float)
+    eps = data.draw(st.sampled_from([0.0, 1.5]))
+    segments = w.finite_segments_free(np.stack([xy[:-1], xy[1:]], axis=1), eps)
+    assert w.finite_polyline_free(xy, eps) is bool(segments.all())
+
+
+def test_whole_polyline_test_sees_a_pinch_point():
+    world = PolygonMap(20, 20, [[(-10, -10), (0, -10), (0, 0), (-10, 0)], [(0, 0), (10, 0), (10, 10), (0, 10)]],
+                       (-5, 5), (5, -5), origin=(-10, -10), pinches=[(0, 0)])
+    assert not world.finite_polyline_free(np.array([(-5, 5), (-2, 2), (5, -5)], dtype=float))
+    assert world.finite_polyline_free(np.array([(-5, 5), (-2, 2), (-1, 1)], dtype=float))
+
+
 class TestValidation:
     @pytest.mark.parametrize("obs, rule", [
         ([[(0, 0), (10, 10), (10, 0), (0, 10)]], "not a simple polygon"),

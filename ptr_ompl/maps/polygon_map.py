@@ -378,6 +378,29 @@ class PolygonMap:
             return inside
         return inside & (shapely.distance(self._union, lines) >= eps)
 
+    def finite_polyline_free(self, xy, clearance=0.0):
+        """The unchecked whole-path test: True when every segment of the polyline ``xy`` (``(n, 2)``, n >= 2) is free.
+
+        Same answer as ``finite_segments_free`` on its ``n - 1`` segments, all
+        True, in one GEOS predicate on one linestring (a polyline is the union
+        of its segments): on a 60-state RRT path ~30 us instead of ~170 us.
+        The same preconditions as :meth:`finite_segments_free`.
+
+        >>> world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)]], (10, 10), (90, 10))
+        >>> world.finite_polyline_free(np.array([[10, 10], [30, 90], [90, 90], [90, 10]], dtype=float))
+        True
+        >>> world.finite_polyline_free(np.array([[10, 10], [30, 90], [90, 10]], dtype=float))
+        False
+        """
+        if clearance == 0.0:
+            line = lib.linestrings(xy, _NAN_ALLOW)
+            if not lib.covers(self._free, line):
+                return False
+            return self._pinches is None or not bool(lib.intersects(self._pinches, line))
+        if not self._in_bounds(xy).all():
+            return False
+        return not self.obstacles or bool(shapely.distance(self._union, shapely.linestrings(xy)) >= clearance)
+
     def is_free(self, point, clearance=0.0):
         """True when ``point`` lies in the map and outside every obstacle's interior
         (at distance ``>= clearance`` from every obstacle when ``clearance > 0``)."""

@@ -63,7 +63,10 @@ def _check_input(ctx, path, xy, stats):
     if xy is not None:
         world, eps = ctx.world, ctx.validator_clearance
         stats.input_checks += n - 1
-        # Covered segments imply free end points, so one vectorized segment test validates the path.
+        # Covered segments imply free end points, so one predicate on the whole polyline validates
+        # the path; only a colliding path pays for the per-segment test that names the culprit.
+        if world.finite_polyline_free(xy, eps):
+            return
         segment_ok = world.finite_segments_free(np.stack([xy[:-1], xy[1:]], axis=1), eps)
         if not segment_ok.all():
             i = int(np.flatnonzero(~segment_ok)[0])
