@@ -90,11 +90,15 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     return path
 
 
-# A pass whose predecessor deleted at most this share of its points is expected
-# to change little, so all its triangles are tested in one batch. Measured on RRT
-# paths of the bundled maps: 0.8 leaves checks per waypoint as they were and cuts
-# map3's calls from 15 to 11; 1.0 (triangles from pass 2 on) costs 2.2 checks/waypoint.
-_SETTLED_SHARE = 0.8
+# How many ancestors the first pass tests per call: the first focus _FIRST_RUN, each later
+# focus the run its predecessor needed plus _RUN_MARGIN; a batch that finds no blocked
+# ancestor grows by half. Measured on 40 RRT paths per bundled map (medians; GEOS calls,
+# checks per waypoint), against the former first run 2, margin 0, doubling and runs in
+# the second pass too after a pass deleting over 80%: map1 16 -> 10 calls (1.62 -> 1.46
+# checks/waypoint), map2 12 -> 8 (1.60 -> 1.51), map3 11 -> 9 (1.72 -> 1.74),
+# map4 21 -> 13 (1.79 -> 1.80). A call costs as much as ~6-10 more segments in it.
+_FIRST_RUN = 4
+_RUN_MARGIN = 2
 
 
 def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
@@ -107,14 +111,14 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     Algorithm 1's exact order, so the kept points are identical to
     :func:`post_triangular_rewiring` with the same segment test.
 
-    Two ways of speculating, chosen per pass:
+    Two ways of speculating:
 
-    * while the path still changes a lot (the first pass of an RRT path), each
-      focus point tests a run of ancestors ``t+2, t+3, ...`` at once, sized
-      from the run the previous focus needed;
-    * once a pass deleted few points, the next one tests every triangle
-      ``(t, t+2)`` in one batch: on a settled path that is exactly the set of
-      tests Algorithm 1 makes.
+    * in the first pass, where an RRT path changes most, each focus point
+      tests a run of ancestors ``t+2, t+3, ...`` at once, sized from the run
+      the previous focus needed;
+    * every later pass first tests every triangle ``(t, t+2)`` in one batch:
+      on a settled path that is exactly the set of tests Algorithm 1 makes
+      (the last pass, which deletes nothing, is always one call).
 
     Returns the kept points as a new list, like the serial version.
 
@@ -127,18 +131,18 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     if len(path) < 3:
         return path
     index = list(range(len(path)))       # current path as indices into `points`
-    previous_share = 1.0
+    first = True
     while True:
         stats.passes += 1
-        if previous_share <= _SETTLED_SHARE:
-            kept = _pass_with_triangles(index, connect_many, stats)
-        else:
+        if first:
             kept = _pass_with_runs(index, connect_many, stats)
+            first = False
+        else:
+            kept = _pass_with_triangles(index, connect_many, stats)
         removed = len(index) - len(kept)
         stats.removed += removed
         if removed == 0:
             break
-        previous_share = removed / len(index)
         index = kept
     return [path[i] for i in index]
 
@@ -157,8 +161,8 @@ def _test(connect_many, pairs, stats):
 def _first_blocked(index, t, j, size, connect_many, stats):
     """Position of the first ancestor ``k >= j`` whose segment from ``index[t]`` is blocked.
 
-    Tests ``size`` ancestors at once, doubling the batch each round; None when
-    every ancestor up to the last point is free.
+    Tests ``size`` ancestors at once, growing the batch by half each round;
+    None when every ancestor up to the last point is free.
     """
     n = len(index)
     focus = index[t]
@@ -169,7 +173,7 @@ def _first_blocked(index, t, j, size, connect_many, stats):
             if not free:
                 return j + offset
         j = stop
-        size *= 2
+        size += max(1, size // 2)
     return None
 
 
@@ -178,14 +182,14 @@ def _pass_with_runs(index, connect_many, stats):
     n = len(index)
     kept = [index[0]]
     t = 0                                # position of the focus in `index`
-    batch = 2
+    batch = _FIRST_RUN
     while t + 2 < n:
         blocked_at = _first_blocked(index, t, t + 2, batch, connect_many, stats)
         if blocked_at is None:           # the focus connects straight to the last point
             break
-        # The next focus usually needs a run like this one: speculate that many tests. (Measured on
-        # RRT paths of the bundled maps: larger guesses save calls but waste checks past 2 per waypoint.)
-        batch = max(1, blocked_at - t - 1)
+        # The next focus usually needs a run like this one: speculate that many tests and a margin.
+        # (Larger guesses save calls but waste checks past 2 per waypoint; see _FIRST_RUN.)
+        batch = blocked_at - t - 1 + _RUN_MARGIN
         t = blocked_at - 1               # Algorithm 1: the focus advances to the last survivor
         kept.append(index[t])
     kept.append(index[-1])
