@@ -104,6 +104,20 @@ def test_result_is_a_fixpoint_subsequence_with_endpoints(n, seed, p):
     assert post_triangular_rewiring(result, oracle) == result
 
 
+@given(n=st.integers(3, 60), seed=st.integers(0, 10**6), p=st.floats(0.0, 1.0))
+def test_batched_asks_for_each_segment_once_and_counts_what_it_asked(n, seed, p):
+    oracle = random_oracle(seed, p)
+    asked = []
+
+    def connect_many(pairs):
+        asked.extend(pairs)
+        return [oracle(i, j) for i, j in pairs]
+
+    stats = RewireStats()
+    post_triangular_rewiring_batched(range(n), connect_many, stats=stats)
+    assert len(asked) == len(set(asked)) == stats.checks
+
+
 def test_batched_rejects_a_wrong_number_of_answers():
     with pytest.raises(ValueError, match="results for"):
         post_triangular_rewiring_batched([0, 1, 2, 3], lambda pairs: [True])

@@ -118,7 +118,11 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
       the previous focus needed;
     * every later pass first tests every triangle ``(t, t+2)`` in one batch:
       on a settled path that is exactly the set of tests Algorithm 1 makes
-      (the last pass, which deletes nothing, is always one call).
+      (the last pass, which deletes nothing, is at most one call).
+
+    Every answer is kept for the whole run, so no segment is tested twice: a
+    later pass often asks again for a pair an earlier pass answered (the
+    blocked end of a run, a speculative answer past it).
 
     Returns the kept points as a new list, like the serial version.
 
@@ -131,14 +135,15 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     if len(path) < 3:
         return path
     index = list(range(len(path)))       # current path as indices into `points`
+    test = _SegmentTests(connect_many, stats)
     first = True
     while True:
         stats.passes += 1
         if first:
-            kept = _pass_with_runs(index, connect_many, stats)
+            kept = _pass_with_runs(index, test)
             first = False
         else:
-            kept = _pass_with_triangles(index, connect_many, stats)
+            kept = _pass_with_triangles(index, test)
         removed = len(index) - len(kept)
         stats.removed += removed
         if removed == 0:
@@ -147,18 +152,26 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     return [path[i] for i in index]
 
 
-def _test(connect_many, pairs, stats):
-    if not pairs:              # a pass over 2 points tests nothing (the serial version's last pass)
-        return []
-    stats.calls += 1
-    stats.checks += len(pairs)
-    results = connect_many(pairs)
-    if len(results) != len(pairs):
-        raise ValueError(f"connect_many returned {len(results)} results for {len(pairs)} pairs")
-    return results
+class _SegmentTests:
+    """``connect_many`` with every answer remembered: each pair is tested (and counted) once."""
+
+    def __init__(self, connect_many, stats):
+        self.connect_many, self.stats, self.known = connect_many, stats, {}
+
+    def __call__(self, pairs):
+        known = self.known
+        new = [pair for pair in pairs if pair not in known]
+        if new:                  # nothing new (or a pass over 2 points) calls nothing
+            self.stats.calls += 1
+            self.stats.checks += len(new)
+            results = self.connect_many(new)
+            if len(results) != len(new):
+                raise ValueError(f"connect_many returned {len(results)} results for {len(new)} pairs")
+            known.update(zip(new, results))
+        return [known[pair] for pair in pairs]
 
 
-def _first_blocked(index, t, j, size, connect_many, stats):
+def _first_blocked(index, t, j, size, test):
     """Position of the first ancestor ``k >= j`` whose segment from ``index[t]`` is blocked.
 
     Tests ``size`` ancestors at once, growing the batch by half each round;
@@ -168,7 +181,7 @@ def _first_blocked(index, t, j, size, connect_many, stats):
     focus = index[t]
     while j < n:
         stop = min(n, j + size)
-        results = _test(connect_many, [(focus, k) for k in index[j:stop]], stats)
+        results = test([(focus, k) for k in index[j:stop]])
         for offset, free in enumerate(results):
             if not free:
                 return j + offset
@@ -177,14 +190,14 @@ def _first_blocked(index, t, j, size, connect_many, stats):
     return None
 
 
-def _pass_with_runs(index, connect_many, stats):
+def _pass_with_runs(index, test):
     """One pass of Algorithm 1, testing runs of ancestors per focus point."""
     n = len(index)
     kept = [index[0]]
     t = 0                                # position of the focus in `index`
     batch = _FIRST_RUN
     while t + 2 < n:
-        blocked_at = _first_blocked(index, t, t + 2, batch, connect_many, stats)
+        blocked_at = _first_blocked(index, t, t + 2, batch, test)
         if blocked_at is None:           # the focus connects straight to the last point
             break
         # The next focus usually needs a run like this one: speculate that many tests and a margin.
@@ -196,7 +209,7 @@ def _pass_with_runs(index, connect_many, stats):
     return kept
 
 
-def _pass_with_triangles(index, connect_many, stats):
+def _pass_with_triangles(index, test):
     """One pass of Algorithm 1 that first tests every triangle of the path in one batch.
 
     Every focus point's first test is its triangle ``(t, t+2)`` in the
@@ -204,12 +217,12 @@ def _pass_with_triangles(index, connect_many, stats):
     is free then tests its further ancestors in growing runs.
     """
     n = len(index)
-    triangles = _test(connect_many, [(index[t], index[t + 2]) for t in range(n - 2)], stats)
+    triangles = test([(index[t], index[t + 2]) for t in range(n - 2)])
     kept = [index[0]]
     t = 0
     while t + 2 < n:
         if triangles[t]:
-            blocked_at = _first_blocked(index, t, t + 3, 2, connect_many, stats)
+            blocked_at = _first_blocked(index, t, t + 3, 2, test)
             if blocked_at is None:
                 break
             t = blocked_at - 1
