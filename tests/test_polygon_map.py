@@ -110,14 +110,19 @@ def reference_segment_free(w, a, b):
     return not (shapely.intersects(region, line) and not shapely.touches(region, line))
 
 
+def probe_points(obs):
+    """Points to probe a world with: anywhere in and around the map, or on an obstacle's corner."""
+    coord = st.floats(-5, 105, allow_nan=False).map(lambda v: round(v, 1))
+    corners = [v for o in obs for v in o]
+    pick = st.sampled_from(corners) if corners else st.tuples(coord, coord)
+    return st.one_of(st.tuples(coord, coord), pick)
+
+
 @settings(max_examples=80, deadline=None)
 @given(obs=obstacles(), data=st.data())
 def test_vectorized_segment_test_matches_the_rule(obs, data):
     w = probe_world(obs)
-    coord = st.floats(-5, 105, allow_nan=False).map(lambda v: round(v, 1))
-    corners = [v for o in obs for v in o]
-    pick = st.sampled_from(corners) if corners else st.tuples(coord, coord)
-    point = st.one_of(st.tuples(coord, coord), pick)
+    point = probe_points(obs)
     segs = data.draw(st.lists(st.tuples(point, point), min_size=1, max_size=20))
     a = np.array([s[0] for s in segs], dtype=float)
     b = np.array([s[1] for s in segs], dtype=float)
@@ -134,10 +139,7 @@ def test_vectorized_segment_test_matches_the_rule(obs, data):
 def test_whole_polyline_test_agrees_with_its_segments(obs, data):
     # the post-processors validate an input path with one predicate on the whole polyline
     w = probe_world(obs)
-    coord = st.floats(-5, 105, allow_nan=False).map(lambda v: round(v, 1))
-    corners = [v for o in obs for v in o]
-    point = st.one_of(st.tuples(coord, coord), st.sampled_from(corners)) if corners else st.tuples(coord, coord)
-    xy = np.array(data.draw(st.lists(point, min_size=2, max_size=12)), dtype=float)
+    xy = np.array(data.draw(st.lists(probe_points(obs), min_size=2, max_size=12)), dtype=float)
     eps = data.draw(st.sampled_from([0.0, 1.5]))
     segments = w.finite_segments_free(np.stack([xy[:-1], xy[1:]], axis=1), eps)
     assert w.finite_polyline_free(xy, eps) is bool(segments.all())

@@ -34,13 +34,14 @@ class PostTriangularRewiring(PathPostProcessor):
         Validate the input path (default True) and raise
         :class:`~ptr_ompl.errors.PathError` if it collides, instead of
         silently deleting colliding states. On a polygon map the whole path
-        is tested first (one vectorized call). Through a generic ``si`` the
-        validation is lazy: every state is tested with ``si.isValid`` first
-        (a colliding state raises), and after the rewiring only the input
-        segments that survive into the output get ``si.checkMotion`` (one
-        that collides raises); a colliding input segment that a tested
-        shortcut replaced is dropped with the states it deletes, and the
-        result is valid. On a valid input the result is exactly Algorithms 1-2's.
+        is tested first (one GEOS predicate on the polyline). Through a
+        generic ``si`` the validation is lazy: every state is tested with
+        ``si.isValid`` first (a colliding state raises), and after the
+        rewiring only the input segments that survive into the output get
+        ``si.checkMotion`` (one that collides raises); a colliding input
+        segment that a tested shortcut replaced is dropped with the states
+        it deletes, and the result is valid. On a valid input the result is
+        exactly Algorithms 1-2's.
 
     Attributes
     ----------
