@@ -90,11 +90,15 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     return path
 
 
-# A pass whose predecessor deleted at most this share of its points is expected
-# to change little, so all its triangles are tested in one batch. Measured on RRT
-# paths of the bundled maps: 0.8 leaves checks per waypoint as they were and cuts
-# map3's calls from 15 to 11; 1.0 (triangles from pass 2 on) costs 2.2 checks/waypoint.
-_SETTLED_SHARE = 0.8
+# How many ancestors the first pass tests per call: the first focus _FIRST_RUN, each later
+# focus the run its predecessor needed plus _RUN_MARGIN; a batch that finds no blocked
+# ancestor grows by half. Measured on 40 RRT paths per bundled map (medians; GEOS calls,
+# checks per waypoint), against the former first run 2, margin 0, doubling and runs in
+# the second pass too after a pass deleting over 80%: map1 16 -> 10 calls (1.62 -> 1.46
+# checks/waypoint), map2 12 -> 8 (1.60 -> 1.51), map3 11 -> 9 (1.72 -> 1.74),
+# map4 21 -> 13 (1.79 -> 1.80). A call costs as much as ~6-10 more segments in it.
+_FIRST_RUN = 4
+_RUN_MARGIN = 2
 
 
 def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
@@ -107,14 +111,18 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     Algorithm 1's exact order, so the kept points are identical to
     :func:`post_triangular_rewiring` with the same segment test.
 
-    Two ways of speculating, chosen per pass:
+    Two ways of speculating:
 
-    * while the path still changes a lot (the first pass of an RRT path), each
-      focus point tests a run of ancestors ``t+2, t+3, ...`` at once, sized
-      from the run the previous focus needed;
-    * once a pass deleted few points, the next one tests every triangle
-      ``(t, t+2)`` in one batch: on a settled path that is exactly the set of
-      tests Algorithm 1 makes.
+    * in the first pass, where an RRT path changes most, each focus point
+      tests a run of ancestors ``t+2, t+3, ...`` at once, sized from the run
+      the previous focus needed;
+    * every later pass first tests every triangle ``(t, t+2)`` in one batch:
+      on a settled path that is exactly the set of tests Algorithm 1 makes
+      (the last pass, which deletes nothing, is at most one call).
+
+    Every answer is kept for the whole run, so no segment is tested twice: a
+    later pass often asks again for a pair an earlier pass answered (the
+    blocked end of a run, a speculative answer past it).
 
     Returns the kept points as a new list, like the serial version.
 
@@ -127,72 +135,81 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     if len(path) < 3:
         return path
     index = list(range(len(path)))       # current path as indices into `points`
-    previous_share = 1.0
+    test = _SegmentTests(connect_many, stats)
+    first = True
     while True:
         stats.passes += 1
-        if previous_share <= _SETTLED_SHARE:
-            kept = _pass_with_triangles(index, connect_many, stats)
+        if first:
+            kept = _pass_with_runs(index, test)
+            first = False
         else:
-            kept = _pass_with_runs(index, connect_many, stats)
+            kept = _pass_with_triangles(index, test)
         removed = len(index) - len(kept)
         stats.removed += removed
         if removed == 0:
             break
-        previous_share = removed / len(index)
         index = kept
     return [path[i] for i in index]
 
 
-def _test(connect_many, pairs, stats):
-    if not pairs:              # a pass over 2 points tests nothing (the serial version's last pass)
-        return []
-    stats.calls += 1
-    stats.checks += len(pairs)
-    results = connect_many(pairs)
-    if len(results) != len(pairs):
-        raise ValueError(f"connect_many returned {len(results)} results for {len(pairs)} pairs")
-    return results
+class _SegmentTests:
+    """``connect_many`` with every answer remembered: each pair is tested (and counted) once."""
+
+    def __init__(self, connect_many, stats):
+        self.connect_many, self.stats, self.known = connect_many, stats, {}
+
+    def __call__(self, pairs):
+        known = self.known
+        new = [pair for pair in pairs if pair not in known]
+        if new:                  # nothing new (or a pass over 2 points) calls nothing
+            self.stats.calls += 1
+            self.stats.checks += len(new)
+            results = self.connect_many(new)
+            if len(results) != len(new):
+                raise ValueError(f"connect_many returned {len(results)} results for {len(new)} pairs")
+            known.update(zip(new, results))
+        return [known[pair] for pair in pairs]
 
 
-def _first_blocked(index, t, j, size, connect_many, stats):
+def _first_blocked(index, t, j, size, test):
     """Position of the first ancestor ``k >= j`` whose segment from ``index[t]`` is blocked.
 
-    Tests ``size`` ancestors at once, doubling the batch each round; None when
-    every ancestor up to the last point is free.
+    Tests ``size`` ancestors at once, growing the batch by half each round;
+    None when every ancestor up to the last point is free.
     """
     n = len(index)
     focus = index[t]
     while j < n:
         stop = min(n, j + size)
-        results = _test(connect_many, [(focus, k) for k in index[j:stop]], stats)
+        results = test([(focus, k) for k in index[j:stop]])
         for offset, free in enumerate(results):
             if not free:
                 return j + offset
         j = stop
-        size *= 2
+        size += max(1, size // 2)
     return None
 
 
-def _pass_with_runs(index, connect_many, stats):
+def _pass_with_runs(index, test):
     """One pass of Algorithm 1, testing runs of ancestors per focus point."""
     n = len(index)
     kept = [index[0]]
     t = 0                                # position of the focus in `index`
-    batch = 2
+    batch = _FIRST_RUN
     while t + 2 < n:
-        blocked_at = _first_blocked(index, t, t + 2, batch, connect_many, stats)
+        blocked_at = _first_blocked(index, t, t + 2, batch, test)
         if blocked_at is None:           # the focus connects straight to the last point
             break
-        # The next focus usually needs a run like this one: speculate that many tests. (Measured on
-        # RRT paths of the bundled maps: larger guesses save calls but waste checks past 2 per waypoint.)
-        batch = max(1, blocked_at - t - 1)
+        # The next focus usually needs a run like this one: speculate that many tests and a margin.
+        # (Larger guesses save calls but waste checks past 2 per waypoint; see _FIRST_RUN.)
+        batch = blocked_at - t - 1 + _RUN_MARGIN
         t = blocked_at - 1               # Algorithm 1: the focus advances to the last survivor
         kept.append(index[t])
     kept.append(index[-1])
     return kept
 
 
-def _pass_with_triangles(index, connect_many, stats):
+def _pass_with_triangles(index, test):
     """One pass of Algorithm 1 that first tests every triangle of the path in one batch.
 
     Every focus point's first test is its triangle ``(t, t+2)`` in the
@@ -200,12 +217,12 @@ def _pass_with_triangles(index, connect_many, stats):
     is free then tests its further ancestors in growing runs.
     """
     n = len(index)
-    triangles = _test(connect_many, [(index[t], index[t + 2]) for t in range(n - 2)], stats)
+    triangles = test([(index[t], index[t + 2]) for t in range(n - 2)])
     kept = [index[0]]
     t = 0
     while t + 2 < n:
         if triangles[t]:
-            blocked_at = _first_blocked(index, t, t + 3, 2, connect_many, stats)
+            blocked_at = _first_blocked(index, t, t + 3, 2, test)
             if blocked_at is None:
                 break
             t = blocked_at - 1
