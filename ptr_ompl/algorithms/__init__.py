@@ -10,11 +10,13 @@ two exact geometric algorithms, from a *world* object with the interface of
 * :mod:`.vertex_pulling` (with its :mod:`.dense_jumps` step): vertex pulling.
 * :mod:`.taut_dropin` (over :mod:`.dropin_walker`): the drop-in post-processor's algorithm, in
   validity-checker calls on the discrete validator's own states.
-* :mod:`.primitives` and :mod:`.options`: the callables and option checks those share.
+* :mod:`.primitives` and :mod:`.options`: the callables and option checks those share;
+  :mod:`.budget`: the ``max_checks`` / ``max_time`` budget of the iterating ones.
 * :mod:`.visibility_graph`: the exact shortest path (visibility graph + Dijkstra).
 * :mod:`.taut_string` (over :mod:`.triangulation`): the shortest homotopic path.
 """
 
+from .budget import CheckBudget
 from .midpoint import bidirectional_interpolation, midpoint_interpolation
 from .rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
 from .visibility_graph import shortest_path, shortest_path_length
@@ -24,7 +26,7 @@ from .taut_dropin import taut_dropin
 from .vertex_pulling import pull_vertices
 
 __all__ = [
-    "RewireStats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
+    "RewireStats", "CheckBudget", "post_triangular_rewiring", "post_triangular_rewiring_batched",
     "midpoint_interpolation", "bidirectional_interpolation", "shortest_subsequence", "pull_vertices", "taut_dropin",
     "shortest_path", "shortest_path_length", "homotopic_shortest_path", "homotopic_shortest_path_length",
 ]

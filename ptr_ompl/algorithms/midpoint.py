@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import math
 
+from .budget import CheckBudget
 from .options import check_fraction, check_int, check_positive, check_tolerance
 from .primitives import CountedConnect, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
 from .rewiring import RewireStats
@@ -52,11 +53,14 @@ def _halvings(parent, child, ancestor, distance, resolution, fraction):
     return max(1, math.floor(math.log2(longest / resolution)))
 
 
-def _interpolation_pass(path, can_connect, interpolate, distance, resolution, fraction, stats):
-    """One forward pass of Kang, Lim & Jung's method over ``path`` (a list, changed in place)."""
+def _interpolation_pass(path, can_connect, interpolate, distance, resolution, fraction, stats, budget):
+    """One forward pass of Kang, Lim & Jung's method over ``path`` (a list, changed in place).
+
+    Stops where ``budget`` refused a test: every change so far was tested.
+    """
     changed = False
     t = 0
-    while t + 2 < len(path):
+    while t + 2 < len(path) and not budget.stopped:
         child, parent, ancestor = path[t], path[t + 1], path[t + 2]
         if can_connect(child, ancestor):
             del path[t + 1]                       # PTR: rewire child -> ancestor
@@ -79,15 +83,16 @@ def _interpolation_pass(path, can_connect, interpolate, distance, resolution, fr
 
 
 def _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                stats, both_ways):
+                max_checks, max_time, stats, both_ways):
     """The passes of the midpoint methods: forward only, or alternately forward and backward."""
     resolution = check_positive(resolution, "resolution", allow_none=True)
     fraction = check_fraction(fraction, "fraction")
     tolerance = check_tolerance(tolerance)
     max_passes = check_int(max_passes, "max_passes", 1)
     stats = stats if stats is not None else RewireStats()
+    budget = CheckBudget(max_checks, max_time)
     path = list(points)
-    test = CountedConnect(can_connect, stats)
+    test = CountedConnect(can_connect, stats, budget)
 
     def length():
         return math.fsum(float(distance(a, b)) for a, b in zip(path[:-1], path[1:]))
@@ -95,11 +100,11 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
     current = length() if tolerance > 0.0 else 0.0
     quiet = 0                                   # passes in a row that changed (next to) nothing
     forward = True
-    while len(path) >= 3 and stats.passes < max_passes and quiet < (2 if both_ways else 1):
+    while len(path) >= 3 and stats.passes < max_passes and quiet < (2 if both_ways else 1) and not budget.stopped:
         stats.passes += 1
         if not forward:
             path.reverse()
-        changed = _interpolation_pass(path, test, interpolate, distance, resolution, fraction, stats)
+        changed = _interpolation_pass(path, test, interpolate, distance, resolution, fraction, stats, budget)
         if not forward:
             path.reverse()
         if changed and tolerance > 0.0:
@@ -107,12 +112,14 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
             changed = previous - current > tolerance * previous
         quiet = 0 if changed else quiet + 1
         forward = not forward if both_ways else True
+    stats.stopped = budget.stopped
     return path
 
 
 def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                            resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
-                           tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES, stats=None):
+                           tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES, max_checks=None,
+                           max_time=None, stats=None):
     """Shorten a path by post triangular processing of midpoint interpolation; return the new points.
 
     The method of Kang, Lim & Jung (Applied Sciences 11(18):8483, 2021). A pass
@@ -158,8 +165,16 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
     max_passes : int, keyword-only
         Stop after this many passes even if the last one still changed the
         path (default :data:`DEFAULT_MAX_PASSES`).
+    max_checks : int or None, keyword-only
+        Call ``can_connect`` at most this many times (default None: no
+        limit). When it runs out, the pass in progress stops where it is and
+        the path so far is returned: every change was tested, so it is valid
+        and no longer than the input.
+    max_time : float or None, keyword-only
+        Stop the same way after this many seconds (monotonic clock; None: no limit).
     stats : RewireStats, optional, keyword-only
-        Filled with passes, checks, removed and inserted points.
+        Filled with passes, checks, removed and inserted points, and
+        ``stopped`` when a budget ran out.
 
     Returns
     -------
@@ -174,19 +189,21 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
     >>> path = midpoint_interpolation([(0.0, 0.0), (2.0, 5.0), (4.0, 0.0)], free)
     >>> [tuple(round(c, 2) for c in p) for p in path]
     [(0.0, 0.0), (2.0, 4.04), (4.0, 0.0)]
+    >>> midpoint_interpolation([(0.0, 0.0), (2.0, 5.0), (4.0, 0.0)], free, max_checks=0)
+    [(0.0, 0.0), (2.0, 5.0), (4.0, 0.0)]
     >>> midpoint_interpolation([(0.0, 0.0), (1.0, 1.0)], free)
     [(0.0, 0.0), (1.0, 1.0)]
     >>> midpoint_interpolation([], free)
     []
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       stats, both_ways=False)
+                       max_checks, max_time, stats, both_ways=False)
 
 
 def bidirectional_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                                 resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
                                 tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES,
-                                stats=None):
+                                max_checks=None, max_time=None, stats=None):
     """Shorten a path by bidirectional interpolation; return the new points.
 
     The forward process is the pass of :func:`midpoint_interpolation`; the
@@ -195,7 +212,7 @@ def bidirectional_interpolation(points, can_connect, interpolate=linear_interpol
     until two in a row change nothing (or gain less than ``tolerance``), or
     ``max_passes`` passes ran, counting each direction as one. ``can_connect`` is called as ``(a, b)`` and
     ``(b, a)``, so it must be symmetric, as a motion test in a space without
-    direction is. The options are those of :func:`midpoint_interpolation`.
+    direction is. The options (budgets included) are those of :func:`midpoint_interpolation`.
 
     >>> free = lambda a, b: not crosses_example_wall(a, b)
     >>> path = bidirectional_interpolation([(0.0, 0.0), (2.0, 5.0), (4.0, 0.0)], free)
@@ -203,5 +220,5 @@ def bidirectional_interpolation(points, can_connect, interpolate=linear_interpol
     [(0.0, 0.0), (2.0, 4.0), (4.0, 0.0)]
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       stats, both_ways=True)
+                       max_checks, max_time, stats, both_ways=True)
 

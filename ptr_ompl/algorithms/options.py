@@ -5,6 +5,8 @@
 0.25
 >>> check_int(None, "window", 2, allow_none=True) is None
 True
+>>> check_budgets(100, None)
+(100, None)
 >>> check_positive(0, "resolution")
 Traceback (most recent call last):
 ...
@@ -18,7 +20,7 @@ import numbers
 
 from ..errors import ParameterError
 
-__all__ = ["check_fraction", "check_positive", "check_tolerance", "check_int"]
+__all__ = ["check_fraction", "check_positive", "check_tolerance", "check_int", "check_budgets"]
 
 
 def check_fraction(value, what):
@@ -55,3 +57,28 @@ def check_int(value, what, minimum, *, allow_none=False):
         raise ParameterError(f"{what} {value!r} must be an integer >= {minimum}" + (" or None" if allow_none else ""))
     return int(value)
 
+
+
+def check_budgets(max_checks, max_time):
+    """``(max_checks, max_time)`` checked: an int >= 0 and a number >= 0 (not NaN; inf: unlimited), or None each.
+
+    The budgets of every iterating post-processor (``max_checks``: segment
+    tests, ``max_time``: seconds); ``max_time`` comes back as a float.
+
+    >>> check_budgets(None, 0)
+    (None, 0.0)
+    >>> check_budgets(-1, None)
+    Traceback (most recent call last):
+    ...
+    ptr_ompl.errors.ParameterError: max_checks -1 must be an integer >= 0 or None
+    >>> check_budgets(None, float("nan"))
+    Traceback (most recent call last):
+    ...
+    ptr_ompl.errors.ParameterError: max_time nan must be a number of seconds >= 0 (not NaN) or None
+    """
+    max_checks = check_int(max_checks, "max_checks", 0, allow_none=True)
+    if max_time is not None:
+        if isinstance(max_time, bool) or not isinstance(max_time, numbers.Real) or not float(max_time) >= 0.0:
+            raise ParameterError(f"max_time {max_time!r} must be a number of seconds >= 0 (not NaN) or None")
+        max_time = float(max_time)
+    return max_checks, max_time

@@ -93,22 +93,36 @@ def distance_each(distance):
 
 
 class CountedConnect:
-    """Wraps the scalar callables so that every segment test is counted in ``stats``."""
+    """Wraps ``can_connect`` so that every segment test is counted in ``stats`` and asked of ``budget``.
 
-    def __init__(self, can_connect, stats):
+    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.CheckBudget`, or None)
+    may refuse a test: it is then answered False (blocked) without running.
+    """
+
+    def __init__(self, can_connect, stats, budget=None):
         self._can_connect = can_connect
         self.stats = stats
+        self.budget = budget
 
     def __call__(self, a, b):
+        if self.budget is not None and not self.budget.grant(1):
+            return False
         self.stats.checks += 1
         self.stats.calls += 1
         return bool(self._can_connect(a, b))
 
 
 class Geometry:
-    """The callables of one call, counting every segment test in ``stats``."""
+    """The callables of one call, counting every segment test in ``stats``.
 
-    def __init__(self, can_connect, interpolate, distance, connect_many, interpolate_many, distance_many, stats):
+    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.CheckBudget`, or None)
+    is asked before every test; the tests it refuses (a batch is cut to
+    what is left) are answered False (blocked) without running.
+    """
+
+    def __init__(self, can_connect, interpolate, distance, connect_many, interpolate_many, distance_many, stats,
+                 budget=None):
+        self.budget = budget
         self._can_connect = can_connect
         self.interpolate = interpolate
         self.distance = distance
@@ -117,7 +131,14 @@ class Geometry:
         self.distance_many = distance_many if distance_many is not None else distance_each(distance)
         self.stats = stats
 
+    @property
+    def stopped(self):
+        """True once the budget refused a test."""
+        return self.budget is not None and bool(self.budget.stopped)
+
     def can_connect(self, a, b):
+        if self.budget is not None and not self.budget.grant(1):
+            return False
         self.stats.checks += 1
         self.stats.calls += 1
         return bool(self._can_connect(a, b))
@@ -126,12 +147,15 @@ class Geometry:
         count = len(pairs)
         if count == 0:
             return []
+        granted = count if self.budget is None else self.budget.grant(count)
+        if granted == 0:
+            return [False] * count
         self.stats.calls += 1
-        self.stats.checks += count
-        result = [bool(x) for x in self._connect_many(points, pairs)]
-        if len(result) != count:
-            raise ValueError(f"connect_many returned {len(result)} results for {count} segments")
-        return result
+        self.stats.checks += granted
+        result = [bool(x) for x in self._connect_many(points, list(pairs[:granted]))]
+        if len(result) != granted:
+            raise ValueError(f"connect_many returned {len(result)} results for {granted} segments")
+        return result + [False] * (count - granted)
 
     def lengths(self, path):
         return [float(d) for d in self.distance_many(path, [(i, i + 1) for i in range(len(path) - 1)])]

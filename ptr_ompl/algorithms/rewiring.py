@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .budget import CheckBudget
+
 __all__ = [
     "RewireStats",
     "post_triangular_rewiring",
@@ -30,7 +32,9 @@ class RewireStats:
     nothing; ``checks`` counts every segment test the algorithm evaluated
     (speculative ones included); ``calls`` counts calls of the test function
     (a vectorized call tests many segments); ``input_checks`` counts the tests
-    spent validating the input path; ``removed`` the states deleted.
+    spent validating the input path; ``removed`` the states deleted;
+    ``stopped`` is ``"max_checks"`` or ``"max_time"`` when a budget cut the
+    run short (``""`` otherwise).
     """
 
     passes: int = 0
@@ -39,9 +43,10 @@ class RewireStats:
     input_checks: int = 0
     removed: int = 0
     inserted: int = 0
+    stopped: str = ""
 
 
-def post_triangular_rewiring(points, can_connect, *, stats=None):
+def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=None, stats=None):
     """Shorten a polyline by Post Triangular Rewiring; return the kept points.
 
     Parameters
@@ -51,8 +56,15 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     can_connect : callable
         ``can_connect(a, b) -> bool``: True when the straight segment from
         ``a`` to ``b`` is collision-free.
+    max_checks : int or None, keyword-only
+        Call ``can_connect`` at most this many times (None: no limit). When
+        the budget runs out the path as rewired so far is returned: every
+        deletion was tested, so it is valid at any point of a pass.
+    max_time : float or None, keyword-only
+        Stop the same way once this many seconds (monotonic clock) have passed.
     stats : RewireStats, optional, keyword-only
-        Filled with the number of passes, checks and deletions.
+        Filled with the number of passes, checks and deletions, and
+        ``stopped`` when a budget ran out.
 
     Returns
     -------
@@ -66,6 +78,8 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     [0, 4]
     >>> post_triangular_rewiring([0, 1, 2, 3, 4], lambda a, b: abs(a - b) <= 2)
     [0, 2, 4]
+    >>> post_triangular_rewiring([0, 1, 2, 3, 4], lambda a, b: True, max_checks=2)
+    [0, 3, 4]
     >>> post_triangular_rewiring([], lambda a, b: True)
     []
     >>> post_triangular_rewiring([7], lambda a, b: True)
@@ -73,12 +87,16 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     """
     path = list(points)
     stats = stats if stats is not None else RewireStats()
+    budget = CheckBudget(max_checks, max_time)
     modified = len(path) >= 3
     while modified:                      # Algorithm 1, line 1
         modified = False
         stats.passes += 1
         t = 0
         while t + 2 < len(path):         # q_parent is not the last point
+            if not budget.grant(1):      # out of budget: the path so far is valid
+                stats.stopped = budget.stopped
+                return path
             stats.checks += 1
             stats.calls += 1
             if can_connect(path[t], path[t + 2]):
@@ -97,7 +115,7 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
 _SETTLED_SHARE = 0.8
 
 
-def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
+def post_triangular_rewiring_batched(points, connect_many, *, max_checks=None, max_time=None, stats=None):
     """Post Triangular Rewiring with segment tests batched; same result as the serial version.
 
     ``connect_many(pairs)`` takes a list of ``(i, j)`` index pairs into
@@ -118,6 +136,13 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
 
     Returns the kept points as a new list, like the serial version.
 
+    ``max_checks`` bounds the segments tested, speculative ones included (a
+    batch is cut to what is left; its untested pairs count as blocked), and
+    ``max_time`` the seconds; the pass in progress then finishes without
+    testing anything more and the path so far is returned (valid: every
+    deletion was tested). Under a budget the result may differ from the
+    serial version's with the same budget, which spends no speculative tests.
+
     >>> pts = [(0, 0), (1, 1), (2, 0), (3, 1), (4, 0)]
     >>> post_triangular_rewiring_batched(pts, lambda pairs: [True] * len(pairs))
     [(0, 0), (4, 0)]
@@ -128,14 +153,19 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
         return path
     index = list(range(len(path)))       # current path as indices into `points`
     previous_share = 1.0
+    test = _BudgetedTest(connect_many, stats, CheckBudget(max_checks, max_time))
     while True:
         stats.passes += 1
         if previous_share <= _SETTLED_SHARE:
-            kept = _pass_with_triangles(index, connect_many, stats)
+            kept = _pass_with_triangles(index, test)
         else:
-            kept = _pass_with_runs(index, connect_many, stats)
+            kept = _pass_with_runs(index, test)
         removed = len(index) - len(kept)
         stats.removed += removed
+        if test.budget.stopped:
+            stats.stopped = test.budget.stopped
+            index = kept
+            break
         if removed == 0:
             break
         previous_share = removed / len(index)
@@ -143,18 +173,29 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     return [path[i] for i in index]
 
 
-def _test(connect_many, pairs, stats):
-    if not pairs:              # a pass over 2 points tests nothing (the serial version's last pass)
-        return []
-    stats.calls += 1
-    stats.checks += len(pairs)
-    results = connect_many(pairs)
-    if len(results) != len(pairs):
-        raise ValueError(f"connect_many returned {len(results)} results for {len(pairs)} pairs")
-    return results
+class _BudgetedTest:
+    """``connect_many`` counted in ``stats`` and cut to the budget: the pairs it refuses count as blocked."""
+
+    def __init__(self, connect_many, stats, budget):
+        self._connect_many = connect_many
+        self.stats = stats
+        self.budget = budget
+
+    def __call__(self, pairs):
+        if not pairs:          # a pass over 2 points tests nothing (the serial version's last pass)
+            return []
+        granted = self.budget.grant(len(pairs))
+        if granted == 0:
+            return [False] * len(pairs)
+        self.stats.calls += 1
+        self.stats.checks += granted
+        results = list(self._connect_many(pairs[:granted]))
+        if len(results) != granted:
+            raise ValueError(f"connect_many returned {len(results)} results for {granted} pairs")
+        return results + [False] * (len(pairs) - granted)
 
 
-def _first_blocked(index, t, j, size, connect_many, stats):
+def _first_blocked(index, t, j, size, test):
     """Position of the first ancestor ``k >= j`` whose segment from ``index[t]`` is blocked.
 
     Tests ``size`` ancestors at once, doubling the batch each round; None when
@@ -164,7 +205,7 @@ def _first_blocked(index, t, j, size, connect_many, stats):
     focus = index[t]
     while j < n:
         stop = min(n, j + size)
-        results = _test(connect_many, [(focus, k) for k in index[j:stop]], stats)
+        results = test([(focus, k) for k in index[j:stop]])
         for offset, free in enumerate(results):
             if not free:
                 return j + offset
@@ -173,14 +214,14 @@ def _first_blocked(index, t, j, size, connect_many, stats):
     return None
 
 
-def _pass_with_runs(index, connect_many, stats):
+def _pass_with_runs(index, test):
     """One pass of Algorithm 1, testing runs of ancestors per focus point."""
     n = len(index)
     kept = [index[0]]
     t = 0                                # position of the focus in `index`
     batch = 2
     while t + 2 < n:
-        blocked_at = _first_blocked(index, t, t + 2, batch, connect_many, stats)
+        blocked_at = _first_blocked(index, t, t + 2, batch, test)
         if blocked_at is None:           # the focus connects straight to the last point
             break
         # The next focus usually needs a run like this one: speculate that many tests. (Measured on
@@ -192,7 +233,7 @@ def _pass_with_runs(index, connect_many, stats):
     return kept
 
 
-def _pass_with_triangles(index, connect_many, stats):
+def _pass_with_triangles(index, test):
     """One pass of Algorithm 1 that first tests every triangle of the path in one batch.
 
     Every focus point's first test is its triangle ``(t, t+2)`` in the
@@ -200,12 +241,12 @@ def _pass_with_triangles(index, connect_many, stats):
     is free then tests its further ancestors in growing runs.
     """
     n = len(index)
-    triangles = _test(connect_many, [(index[t], index[t + 2]) for t in range(n - 2)], stats)
+    triangles = test([(index[t], index[t + 2]) for t in range(n - 2)])
     kept = [index[0]]
     t = 0
     while t + 2 < n:
         if triangles[t]:
-            blocked_at = _first_blocked(index, t, t + 3, 2, connect_many, stats)
+            blocked_at = _first_blocked(index, t, t + 3, 2, test)
             if blocked_at is None:
                 break
             t = blocked_at - 1

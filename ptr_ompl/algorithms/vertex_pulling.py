@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import math
 
+from .budget import CheckBudget
 from .options import check_fraction, check_int, check_positive, check_tolerance
 from .primitives import Geometry, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
 from .rewiring import RewireStats
@@ -199,7 +200,7 @@ def _sweep(path, geo, resolution, fraction, stats):
     """
     changes = 0
     i = 1
-    while i + 1 < len(path):
+    while i + 1 < len(path) and not geo.stopped:     # out of budget: the changes so far were tested
         a, v, w = path[i - 1], path[i], path[i + 1]
         if geo.can_connect(a, w):
             del path[i]
@@ -231,7 +232,7 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
                   connect_many=None, interpolate_many=None, distance_many=None, window=DEFAULT_WINDOW,
                   max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
                   tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
-                  dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, stats=None):
+                  dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, max_checks=None, max_time=None, stats=None):
     """Shorten a path by pulling its vertices toward the corners they bend around; return the new points.
 
     1. **Shortcut**: :func:`shortest_subsequence` over the input, every free
@@ -315,8 +316,18 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
     lazy : bool, keyword-only
         Shortest-subsequence steps test lazily with ``can_connect`` (same
         result, fewer tests; for slow segment tests).
+    max_checks : int or None, keyword-only
+        Test at most this many segments (``can_connect`` calls plus the
+        pairs of every ``connect_many`` batch; a batch is cut to what is
+        left). Default None: no limit. When it runs out, the step in
+        progress treats its untested segments as blocked and the run stops
+        after it: the result is the path so far, valid and no longer than
+        the input. The same input and budget give the same result.
+    max_time : float or None, keyword-only
+        Stop the same way after this many seconds (monotonic clock; None: no limit).
     stats : RewireStats, optional, keyword-only
-        Filled with passes (sweeps), checks, calls, removed and inserted points.
+        Filled with passes (sweeps), checks, calls, removed and inserted
+        points, and ``stopped`` when a budget ran out.
 
     Returns
     -------
@@ -328,6 +339,8 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
     >>> path = pull_vertices([(0.0, 0.0), (1.0, 3.0), (2.0, 6.0), (3.0, 5.0), (4.0, 0.0)], free)
     >>> [tuple(round(c, 1) for c in p) for p in path]
     [(0.0, 0.0), (2.0, 4.0), (4.0, 0.0)]
+    >>> pull_vertices([(0.0, 0.0), (1.0, 3.0), (2.0, 6.0), (3.0, 5.0), (4.0, 0.0)], free, max_checks=0)[1]
+    (1.0, 3.0)
     >>> pull_vertices([(0.0, 0.0), (4.0, 0.0)], free)
     [(0.0, 0.0), (4.0, 0.0)]
     """
@@ -340,13 +353,14 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
     dense_points = check_int(dense_points, "dense_points", 2, allow_none=True)
     dense_pairs = check_int(dense_pairs, "dense_pairs", 1)
     stats = stats if stats is not None else RewireStats()
-    geo = Geometry(can_connect, interpolate, distance, connect_many, interpolate_many, distance_many, stats)
+    budget = CheckBudget(max_checks, max_time)
+    geo = Geometry(can_connect, interpolate, distance, connect_many, interpolate_many, distance_many, stats, budget)
     path = list(points)
     if len(path) < 3:
         return path
     lazy = bool(lazy)
     path, length = _shortcut_and_spread(path, geo, window, max_pairs, resolution, fraction, lazy)
-    if dense_points is not None and len(path) >= 3:
+    if dense_points is not None and len(path) >= 3 and not geo.stopped:
         # a jump between points of the densified input may pass an obstacle on its other side; the
         # sweeps then run on whichever start is shorter (they rarely change which one ends shorter)
         candidate = dense_jumps(list(points), geo, length, dense_points, dense_pairs,
@@ -355,7 +369,9 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
             other, other_length = _shortcut_and_spread(candidate, geo, window, max_pairs, resolution, fraction, lazy)
             if other_length < length:
                 path, length = other, other_length
-    return _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy)
+    path = _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy)
+    stats.stopped = budget.stopped
+    return path
 
 
 def _shorter(geo, path, length, candidate):
@@ -379,7 +395,7 @@ def _shortcut_and_spread(path, geo, window, max_pairs, resolution, fraction, laz
     shortcut, removed = shorten(path, geo, window_for(len(path), window, max_pairs), lazy)
     geo.stats.removed += removed
     path, length, _ = _shorter(geo, path, length, shortcut)
-    if len(path) >= 3:
+    if len(path) >= 3 and not geo.stopped:
         # every vertex replaced by its widest chord, then every free jump between the results
         chords = _pull_all(path, geo, resolution, fraction, geo.stats)
         if chords is not None:
@@ -392,7 +408,7 @@ def _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_s
     forward = True
     quiet = 0                                       # sweeps in a row that gained (next to) nothing
     sweeps = 0
-    while len(path) >= 3 and sweeps < max_sweeps:
+    while len(path) >= 3 and sweeps < max_sweeps and not geo.stopped:
         sweeps += 1
         geo.stats.passes += 1
         candidate = list(path) if forward else path[::-1]
