@@ -15,6 +15,7 @@ from ompl import base as ob
 from ..adapters import check_path_states
 from ..algorithms import RewireStats
 from ..algorithms.dropin_walker import DropInStats
+from ..algorithms.options import check_budgets
 from ..algorithms.taut_dropin import (
     DEFAULT_BISECTIONS,
     DEFAULT_DENSE,
@@ -95,8 +96,7 @@ class TautDropIn(PathPostProcessor):
         self.tolerance = _check_optional(tolerance, "tolerance")
         self.max_sweeps = _check_optional(max_sweeps, "max_sweeps", integer=True)
         self.bisections = _check_optional(bisections, "bisections", integer=True)
-        self.max_checks = _check_optional(max_checks, "max_checks", integer=True)
-        self.max_time = _check_optional(max_time, "max_time")
+        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
         self.safety = DEFAULT_SAFETY if safety is None else _check_optional(safety, "safety", integer=True, minimum=1)
         self.rounds = _check_optional(rounds, "rounds", integer=True, minimum=1)
         self.dense = _check_optional(dense, "dense", integer=True, minimum=1)
@@ -145,6 +145,7 @@ class TautDropIn(PathPostProcessor):
         stats.checks = dstats.motions
         stats.calls = dstats.calls
         stats.passes = dstats.sweeps
+        stats.stopped = dstats.stopped
         if len(out) == len(states) and all(a is b for a, b in zip(out, states)):
             return False
         new_path = og.PathGeometric(si, list(out))

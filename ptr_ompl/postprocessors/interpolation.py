@@ -30,7 +30,7 @@ from ..algorithms.midpoint import (
     bidirectional_interpolation,
     midpoint_interpolation,
 )
-from ..algorithms.options import check_fraction, check_int, check_positive, check_tolerance
+from ..algorithms.options import check_budgets, check_fraction, check_int, check_positive, check_tolerance
 from ..algorithms.primitives import euclidean_distance_many, linear_interpolate_many
 from ..algorithms.subsequence import DEFAULT_MAX_PAIRS, DEFAULT_WINDOW
 from ..algorithms.vertex_pulling import (
@@ -93,16 +93,17 @@ class _MidpointFamily(PathPostProcessor):
 
     def __init__(self, si, *, clearance=0.0, check_input=True, resolution=None,
                  fraction=DEFAULT_MIDPOINT_FRACTION, tolerance=DEFAULT_MIDPOINT_TOLERANCE,
-                 max_passes=DEFAULT_MAX_PASSES):
+                 max_passes=DEFAULT_MAX_PASSES, max_checks=None, max_time=None):
         super().__init__(si, clearance=clearance, check_input=check_input)
         self.resolution = check_positive(resolution, "resolution", allow_none=True)
         self.fraction = check_fraction(fraction, "fraction")
         self.tolerance = check_tolerance(tolerance)
         self.max_passes = check_int(max_passes, "max_passes", 1)
+        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
 
     def _options(self):
         return {"resolution": self.resolution, "fraction": self.fraction, "tolerance": self.tolerance,
-                "max_passes": self.max_passes}
+                "max_passes": self.max_passes, "max_checks": self.max_checks, "max_time": self.max_time}
 
     def _process_points(self, xy, stats):
         planar = _planar_callables(self.world, self.segment_clearance)
@@ -147,11 +148,20 @@ class MidpointInterpolation(_MidpointFamily):
         rule, which never happens where a clearance rounds the corners).
     max_passes : int, keyword-only
         Safety cap on the number of passes (default 100).
+    max_checks : int or None, keyword-only
+        Budget of segment tests (``si.checkMotion`` calls; on a polygon map
+        exact segment tests), never exceeded; the input's validation is not
+        part of it (``last_stats.input_checks``). When it runs out the pass
+        in progress stops where it is and the path so far, whose every
+        change was tested, is the result. Default None: no limit.
+    max_time : float or None, keyword-only
+        The same, in seconds on a monotonic clock (default None).
 
     Attributes
     ----------
     last_stats : RewireStats
-        After a call: passes, motion checks, states removed and inserted.
+        After a call: passes, motion checks, states removed and inserted;
+        ``stopped`` is ``"max_checks"`` or ``"max_time"`` if a budget ran out.
     """
 
     name = "MidpointInterpolation"
@@ -164,8 +174,8 @@ class BidirectionalInterpolation(_MidpointFamily):
     Alternates :class:`MidpointInterpolation`'s pass from start to goal with
     the same pass from goal to start until neither changes the path (see
     :func:`ptr_ompl.algorithms.midpoint.bidirectional_interpolation`). Parameters
-    as for :class:`MidpointInterpolation`; ``max_passes`` counts each
-    direction as one pass.
+    as for :class:`MidpointInterpolation` (budgets included); ``max_passes``
+    counts each direction as one pass.
     """
 
     name = "BidirectionalInterpolation"
@@ -221,12 +231,21 @@ class VertexPulling(PathPostProcessor):
         (default 32; None: no dense-jump step).
     dense_pairs : int, keyword-only
         The most jumps the dense-jump step tests (default 400).
+    max_checks : int or None, keyword-only
+        Budget of segment tests (``si.checkMotion`` calls; on a polygon map
+        every segment of a batched exact test counts), never exceeded; the
+        input's validation is not part of it. When it runs out, the step in
+        progress counts its untested segments as blocked and the run stops
+        after it with the path so far (valid: every change was tested).
+        Default None: no limit.
+    max_time : float or None, keyword-only
+        The same, in seconds on a monotonic clock (default None).
 
     Attributes
     ----------
     last_stats : RewireStats
         After a call: sweeps (``passes``), motion checks and calls, states
-        removed and inserted.
+        removed and inserted; ``stopped`` when a budget ran out.
     """
 
     name = "VertexPulling"
@@ -234,7 +253,7 @@ class VertexPulling(PathPostProcessor):
     def __init__(self, si, *, clearance=0.0, check_input=True, window=DEFAULT_WINDOW,
                  max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
                  tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
-                 dense_pairs=DEFAULT_DENSE_PAIRS):
+                 dense_pairs=DEFAULT_DENSE_PAIRS, max_checks=None, max_time=None):
         super().__init__(si, clearance=clearance, check_input=check_input)
         self.window = check_int(window, "window", 2, allow_none=True)
         self.max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)
@@ -244,11 +263,13 @@ class VertexPulling(PathPostProcessor):
         self.max_sweeps = check_int(max_sweeps, "max_sweeps", 1)
         self.dense_points = check_int(dense_points, "dense_points", 2, allow_none=True)
         self.dense_pairs = check_int(dense_pairs, "dense_pairs", 1)
+        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
 
     def _options(self):
         return {"window": self.window, "max_pairs": self.max_pairs, "resolution": self.resolution,
                 "fraction": self.fraction, "tolerance": self.tolerance, "max_sweeps": self.max_sweeps,
-                "dense_points": self.dense_points, "dense_pairs": self.dense_pairs}
+                "dense_points": self.dense_points, "dense_pairs": self.dense_pairs,
+                "max_checks": self.max_checks, "max_time": self.max_time}
 
     def _process_points(self, xy, stats):
         planar = _planar_callables(self.world, self.segment_clearance)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from ..algorithms import post_triangular_rewiring, post_triangular_rewiring_batched
+from ..algorithms.options import check_budgets
 from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["PostTriangularRewiring"]
@@ -41,24 +42,40 @@ class PostTriangularRewiring(PathPostProcessor):
         that collides raises); a colliding input segment that a tested
         shortcut replaced is dropped with the states it deletes, and the
         result is valid. On a valid input the result is exactly Algorithms 1-2's.
+    max_checks : int or None, keyword-only
+        Budget of segment tests, never exceeded: ``si.checkMotion`` calls,
+        or on a polygon map every segment of the batched exact tests
+        (speculative ones included). The input's validation is not part of
+        it (``last_stats.input_checks``). PTR can stop after any test: every
+        deletion was tested, so the path so far is the result. Default
+        None: passes until one changes nothing.
+    max_time : float or None, keyword-only
+        The same, in seconds on a monotonic clock (default None).
 
     Attributes
     ----------
     last_stats : RewireStats
         After a call: passes, motion checks (``checks``, plus
-        ``input_checks`` for the validation), states removed.
+        ``input_checks`` for the validation), states removed; ``stopped``
+        is ``"max_checks"`` or ``"max_time"`` if a budget ran out.
     """
 
     name = "PTR"
     lazy_input_check = True
 
+    def __init__(self, si, *, clearance=0.0, check_input=True, max_checks=None, max_time=None):
+        super().__init__(si, clearance=clearance, check_input=check_input)
+        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
+
     def _process_points(self, xy, stats):
-        keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats)
+        keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats,
+                                                max_checks=self.max_checks, max_time=self.max_time)
         return xy[keep]
 
     def _process_states(self, states, stats):
         si = self.si
-        return post_triangular_rewiring(states, si.checkMotion, stats=stats)
+        return post_triangular_rewiring(states, si.checkMotion, stats=stats, max_checks=self.max_checks,
+                                        max_time=self.max_time)
 
 
 register_post_processor("PTR", PostTriangularRewiring)
