@@ -2,7 +2,6 @@
 
 import csv
 import json
-import math
 
 import pytest
 
@@ -124,22 +123,23 @@ def test_json_and_csv_carry_the_new_columns(tmp_path, capsys):
         assert (out / "fig" / name).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
 
 
-def test_budget_sweep_runs_methods_that_take_max_checks(monkeypatch):
-    from ptr_ompl.postprocessors import POST_PROCESSORS, PostTriangularRewiring
-
-    class Budgeted(PostTriangularRewiring):
-        """PTR that stops after ``max_checks`` motion checks (a stand-in for the real budgets)."""
-
-        def __init__(self, si, *, max_checks=None, **kwargs):
-            super().__init__(si, **kwargs)
-            self.max_checks = max_checks
-
-    monkeypatch.setitem(POST_PROCESSORS, "BudgetedPTR", Budgeted)
-    assert budget_methods(["PTR", "BudgetedPTR", "reduceVertices"]) == ["BudgetedPTR"]
-    result = run_benchmark([wall_world()], trials=1, seed=0, methods=("BudgetedPTR",), budget=[10, None])
-    sweep = result["maps"]["wall"]["budget"]["BudgetedPTR"]
-    assert list(sweep) == ["10", "none"] and all(s["trials"] == 1 for s in sweep.values())
-    assert math.isfinite(sweep["none"]["length_mean"])
+def test_budget_sweep_runs_methods_that_take_max_checks():
+    assert budget_methods(["PTR", "VertexPulling", "MidpointInterpolation", "BidirectionalInterpolation", "TautDropIn",
+                           "HomotopicShortestPath", "reduceVertices"]) == \
+        ["PTR", "VertexPulling", "MidpointInterpolation", "BidirectionalInterpolation", "TautDropIn"]
+    result = run_benchmark([wall_world()], trials=2, seed=0, methods=("PTR",), budget=[1, None])
+    entry = result["maps"]["wall"]
+    sweep = entry["budget"]["PTR"]
+    assert list(sweep) == ["1", "none"] and all(s["trials"] == 2 for s in sweep.values())
+    # one check cannot finish PTR on an RRT path around the wall; unlimited is the plain PTR column
+    assert sweep["1"]["stopped_fraction"] == 1.0 and sweep["none"]["stopped_fraction"] == 0.0
+    assert sweep["none"]["length_mean"] == pytest.approx(entry["methods"]["PTR"]["length_mean"])
+    assert sweep["1"]["length_mean"] >= sweep["none"]["length_mean"]
+    assert sweep["1"]["valid_exact_fraction"] == 1.0
+    runs = [r for r in entry["runs"] if r["solved"]]
+    for run in runs:
+        record = run["budget"]["PTR"]["1"]
+        assert record["motion_checks"] == 1 + record["input_checks"] and record["budget_stopped"]
 
 
 def test_raster_runs_check_one_pixel_per_state_on_image_maps_and_report_exact_validity():

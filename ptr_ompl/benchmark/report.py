@@ -125,8 +125,9 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
 
 
 def summarize_budget(runs):
-    """``{method: {budget: {"length_mean", "validity_calls_mean", "motion_checks_mean", "valid_exact_fraction",
-    "trials"}}}`` from the ``budget`` records of solved trials."""
+    """``{method: {budget: {"length_mean", "length_median", "validity_calls_mean", "motion_checks_mean",
+    "valid_exact_fraction", "stopped_fraction", "trials"}}}`` from the ``budget`` records of solved trials
+    (``stopped_fraction``: the share of runs the budget cut short)."""
     table = {}
     for run in runs:
         for method, sweep in (run.get("budget") or {}).items():
@@ -140,10 +141,12 @@ def summarize_budget(runs):
             out[method][budget] = {
                 "trials": len(ok),
                 "length_mean": _mean(_numbers(records, ok, "length")),
+                "length_median": _median(_numbers(records, ok, "length")),
                 "time_ms_median": _median(_numbers(records, ok, "time_ms")),
                 "motion_checks_mean": _mean(_numbers(records, ok, "motion_checks")),
                 "validity_calls_mean": _mean(_numbers(records, ok, "validity_calls")),
                 "valid_exact_fraction": _flag_mean(records, ok, "valid_exact"),
+                "stopped_fraction": _flag_mean(records, ok, "budget_stopped"),
             }
     return out
 
@@ -292,13 +295,17 @@ def _budget_table(entry):
         return []
     if not budget:
         return ["budget sweep: no selected post-processor takes max_checks yet; nothing to sweep"]
-    rows = [f"{'budget (max_checks)':28s}{'budget':>8s}{'length':>9s}{'ms med':>9s}{'checks':>10s}{'calls':>10s}"
-            f"{'valid':>7s}"]
+    rows = [f"{'budget (max_checks)':28s}{'budget':>8s}{'length':>9s}{'median':>9s}{'ms med':>9s}{'checks':>10s}"
+            f"{'calls':>10s}{'valid':>7s}{'cut':>6s}"]
     for method, sweep in budget.items():
         for key, s in sweep.items():
-            rows.append(f"{method:28s}{key:>8s}{_fmt(s['length_mean'], '9.1f')}{_fmt(s['time_ms_median'], '9.2f')}"
+            rows.append(f"{method:28s}{key:>8s}{_fmt(s['length_mean'], '9.1f')}"
+                        f"{_fmt(s.get('length_median', math.nan), '9.1f')}{_fmt(s['time_ms_median'], '9.2f')}"
                         f"{_fmt(s['motion_checks_mean'], '10.1f')}{_fmt(s['validity_calls_mean'], '10.1f')}"
-                        f"{_fmt(100 * s['valid_exact_fraction'], '6.0f')}%")
+                        f"{_fmt(100 * s['valid_exact_fraction'], '6.0f')}%"
+                        f"{_fmt(100 * s.get('stopped_fraction', math.nan), '5.0f')}%")
+    rows.append("  (max_checks counts motion checks, TautDropIn's validity calls; checks and calls include "
+                "the input's validation; cut: runs the budget stopped)")
     return rows
 
 

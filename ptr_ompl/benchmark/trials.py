@@ -192,6 +192,7 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None):
     }
     if stats is not None:
         record["input_checks"] = int(stats.input_checks)
+        record["budget_stopped"] = bool(stats.stopped)     # a max_checks / max_time budget cut the run
     return record, rows[:, :2]
 
 
