@@ -91,8 +91,8 @@ def _finish(figure, ax, filename):
 
 def _reference_lines(ax, entry):
     ax.axhline(entry["optimal_length"], color="k", linestyle="--", linewidth=0.8, label="exact optimum")
-    taut = entry["homotopic_length_mean"]
-    if taut == taut:
+    taut = entry.get("homotopic_length_mean")
+    if taut is not None and taut == taut:      # NaN (or null, read back from --json): no taut string
         ax.axhline(taut, color="grey", linestyle=":", linewidth=0.8, label="mean taut string of the raw paths")
 
 
@@ -131,36 +131,47 @@ def save_calls_figure(entry, filename, *, name, planner="RRT", checker="exact"):
     return _finish(figure, ax, filename)
 
 
+def _budget_lines(ax, budget, styles, x_of):
+    """One line per post-processor through its sweep's points ``(x_of(key, summary), mean length)``."""
+    for method, sweep in budget.items():
+        points = sorted((x_of(key, s), s["length_mean"]) for key, s in sweep.items() if s["trials"])
+        ax.plot([x for x, _ in points], [y for _, y in points], linewidth=1.2, label=method,
+                **styles.get(method, {}))
+
+
 def save_budget_figure(entry, filename, *, name):
-    """Mean length against the ``max_checks`` budget, one line per post-processor (unlimited at the right)."""
+    """Mean length against the ``max_checks`` budget (left) and against the validity calls spent (right).
+
+    One line per post-processor, the unlimited run at the right end of the left panel. The left
+    panel's unit is each method's own (motion checks; TautDropIn: validity calls); the right one
+    puts every method in the same unit, what the user's checker paid.
+    """
     from matplotlib.figure import Figure
 
-    figure = Figure(figsize=_SCATTER_SIZE)
-    ax = figure.add_subplot()
+    figure = Figure(figsize=(_SCATTER_SIZE[0] + 4.0, _SCATTER_SIZE[1]))
+    left, right = figure.subplots(1, 2, sharey=True)
     budget = entry.get("budget") or {}
     styles = _styles(list(entry["methods"]))
     finite = sorted({int(k) for sweep in budget.values() for k in sweep if k != "none"})
-    unlimited_x = (finite[-1] * 2.5) if finite else 1.0
-    for method, sweep in budget.items():
-        xs, ys = [], []
-        for key, s in sweep.items():
-            if s["trials"]:
-                xs.append(unlimited_x if key == "none" else int(key))
-                ys.append(s["length_mean"])
-        order = sorted(range(len(xs)), key=xs.__getitem__)
-        ax.plot([xs[k] for k in order], [ys[k] for k in order], linewidth=1.2, label=method,
-                **styles.get(method, {}))
-    _reference_lines(ax, entry)
+    unlimited_x = (finite[-1] * 4.0) if finite else 1.0      # apart from the last tick's label
+    _budget_lines(left, budget, styles, lambda key, s: unlimited_x if key == "none" else int(key))
+    _budget_lines(right, budget, styles, lambda key, s: max(s["validity_calls_mean"], 0.5))
+    for ax in (left, right):
+        _reference_lines(ax, entry)
+        ax.set_xscale("log")
+        ax.grid(True, which="both", linewidth=0.3)
     if not budget:
-        ax.text(0.5, 0.5, "no selected post-processor takes max_checks yet", transform=ax.transAxes,
-                ha="center", va="center")
-    ax.set_xscale("log")
+        left.text(0.5, 0.5, "no selected post-processor takes max_checks yet", transform=left.transAxes,
+                  ha="center", va="center")
     if finite:
-        ax.set_xticks([*finite, unlimited_x], [*map(str, finite), "unlimited"])
-    ax.set_xlabel("max_checks budget (log scale)")
-    ax.set_ylabel("mean path length (px)")
-    ax.set_title(f"{name}: length against the check budget")
-    return _finish(figure, ax, filename)
+        left.set_xticks([*finite, unlimited_x], [*map(str, finite), "unlimited"])
+    left.set_xlabel("max_checks budget (log scale)\nmotion checks; TautDropIn: validity calls")
+    right.set_xlabel("mean state-validity calls spent (log scale)\nthe input's validation included")
+    left.set_ylabel("mean path length (px)")
+    left.set_title("(a) length against the budget")
+    right.set_title("(b) the same runs against what the checker paid")
+    figure.suptitle(f"{name}: length against the check budget")
+    return _finish(figure, right, filename)
 
 
 def write_figures(result, directory):
