@@ -57,8 +57,10 @@ DEFAULT_ROPE_DELTA_PER_STEP = 0.5
 # round (atLeastOnce), so this measures one round of simplify; with >= ~5 ms it converges
 # like simplifyMax on these maps.
 DEFAULT_SIMPLIFY_TIME = 0.001
-# --budget's max_checks values (None: unlimited): from a few checks per raw waypoint to convergence.
-DEFAULT_BUDGETS = (500, 1000, 2000, 5000, None)
+# --budget's max_checks values (None: unlimited): from under one motion check per raw waypoint to where
+# every budgeted method was within 0.1% of its unlimited mean length on map1, map3 and the maze with
+# --checker discrete (docs/results.md, Budgets).
+DEFAULT_BUDGETS = (30, 100, 300, 1000, 3000, None)
 
 
 def _count(value, what, minimum):
