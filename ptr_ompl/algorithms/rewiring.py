@@ -15,6 +15,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from .budget import CheckBudget
+
 __all__ = [
     "RewireStats",
     "post_triangular_rewiring",
@@ -30,7 +32,9 @@ class RewireStats:
     nothing; ``checks`` counts every segment test the algorithm evaluated
     (speculative ones included); ``calls`` counts calls of the test function
     (a vectorized call tests many segments); ``input_checks`` counts the tests
-    spent validating the input path; ``removed`` the states deleted.
+    spent validating the input path; ``removed`` the states deleted;
+    ``stopped`` is ``"max_checks"`` or ``"max_time"`` when a budget cut the
+    run short (``""`` otherwise).
     """
 
     passes: int = 0
@@ -39,9 +43,10 @@ class RewireStats:
     input_checks: int = 0
     removed: int = 0
     inserted: int = 0
+    stopped: str = ""
 
 
-def post_triangular_rewiring(points, can_connect, *, stats=None):
+def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=None, stats=None):
     """Shorten a polyline by Post Triangular Rewiring; return the kept points.
 
     Parameters
@@ -51,8 +56,15 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     can_connect : callable
         ``can_connect(a, b) -> bool``: True when the straight segment from
         ``a`` to ``b`` is collision-free.
+    max_checks : int or None, keyword-only
+        Call ``can_connect`` at most this many times (None: no limit). When
+        the budget runs out the path as rewired so far is returned: every
+        deletion was tested, so it is valid at any point of a pass.
+    max_time : float or None, keyword-only
+        Stop the same way once this many seconds (monotonic clock) have passed.
     stats : RewireStats, optional, keyword-only
-        Filled with the number of passes, checks and deletions.
+        Filled with the number of passes, checks and deletions, and
+        ``stopped`` when a budget ran out.
 
     Returns
     -------
@@ -66,6 +78,8 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     [0, 4]
     >>> post_triangular_rewiring([0, 1, 2, 3, 4], lambda a, b: abs(a - b) <= 2)
     [0, 2, 4]
+    >>> post_triangular_rewiring([0, 1, 2, 3, 4], lambda a, b: True, max_checks=2)
+    [0, 3, 4]
     >>> post_triangular_rewiring([], lambda a, b: True)
     []
     >>> post_triangular_rewiring([7], lambda a, b: True)
@@ -73,12 +87,16 @@ def post_triangular_rewiring(points, can_connect, *, stats=None):
     """
     path = list(points)
     stats = stats if stats is not None else RewireStats()
+    budget = CheckBudget(max_checks, max_time)
     modified = len(path) >= 3
     while modified:                      # Algorithm 1, line 1
         modified = False
         stats.passes += 1
         t = 0
         while t + 2 < len(path):         # q_parent is not the last point
+            if not budget.grant(1):      # out of budget: the path so far is valid
+                stats.stopped = budget.stopped
+                return path
             stats.checks += 1
             stats.calls += 1
             if can_connect(path[t], path[t + 2]):
@@ -101,7 +119,7 @@ _FIRST_RUN = 4
 _RUN_MARGIN = 2
 
 
-def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
+def post_triangular_rewiring_batched(points, connect_many, *, max_checks=None, max_time=None, stats=None):
     """Post Triangular Rewiring with segment tests batched; same result as the serial version.
 
     ``connect_many(pairs)`` takes a list of ``(i, j)`` index pairs into
@@ -126,6 +144,13 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
 
     Returns the kept points as a new list, like the serial version.
 
+    ``max_checks`` bounds the segments tested, speculative ones included (a
+    batch is cut to what is left; its untested pairs count as blocked), and
+    ``max_time`` the seconds; the pass in progress then finishes without
+    testing anything more and the path so far is returned (valid: every
+    deletion was tested). Under a budget the result may differ from the
+    serial version's with the same budget, which spends no speculative tests.
+
     >>> pts = [(0, 0), (1, 1), (2, 0), (3, 1), (4, 0)]
     >>> post_triangular_rewiring_batched(pts, lambda pairs: [True] * len(pairs))
     [(0, 0), (4, 0)]
@@ -135,7 +160,7 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
     if len(path) < 3:
         return path
     index = list(range(len(path)))       # current path as indices into `points`
-    test = _SegmentTests(connect_many, stats)
+    test = _SegmentTests(connect_many, stats, CheckBudget(max_checks, max_time))
     first = True
     while True:
         stats.passes += 1
@@ -146,6 +171,10 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
             kept = _pass_with_triangles(index, test)
         removed = len(index) - len(kept)
         stats.removed += removed
+        if test.budget.stopped:
+            stats.stopped = test.budget.stopped
+            index = kept
+            break
         if removed == 0:
             break
         index = kept
@@ -153,22 +182,28 @@ def post_triangular_rewiring_batched(points, connect_many, *, stats=None):
 
 
 class _SegmentTests:
-    """``connect_many`` with every answer remembered: each pair is tested (and counted) once."""
+    """``connect_many`` with every answer remembered (each pair is tested and counted once), cut to the budget.
 
-    def __init__(self, connect_many, stats):
-        self.connect_many, self.stats, self.known = connect_many, stats, {}
+    The pairs the budget refuses are answered blocked and not remembered; once the
+    budget is spent the run stops after its pass (see the caller).
+    """
+
+    def __init__(self, connect_many, stats, budget):
+        self.connect_many, self.stats, self.budget, self.known = connect_many, stats, budget, {}
 
     def __call__(self, pairs):
         known = self.known
         new = [pair for pair in pairs if pair not in known]
         if new:                  # nothing new (or a pass over 2 points) calls nothing
-            self.stats.calls += 1
-            self.stats.checks += len(new)
-            results = self.connect_many(new)
-            if len(results) != len(new):
-                raise ValueError(f"connect_many returned {len(results)} results for {len(new)} pairs")
-            known.update(zip(new, results))
-        return [known[pair] for pair in pairs]
+            granted = self.budget.grant(len(new))
+            if granted:
+                self.stats.calls += 1
+                self.stats.checks += granted
+                results = self.connect_many(new[:granted])
+                if len(results) != granted:
+                    raise ValueError(f"connect_many returned {len(results)} results for {granted} pairs")
+                known.update(zip(new[:granted], results))
+        return [known.get(pair, False) for pair in pairs]
 
 
 def _first_blocked(index, t, j, size, test):
