@@ -22,6 +22,7 @@ from ptr_ompl.algorithms.taut_dropin import taut_dropin
 from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
 from ptr_ompl.tools.dropin_study import make_maze
 from ptr_ompl.tools.worlds import discrete_space_information
+from worlds import path_valid
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
@@ -71,14 +72,6 @@ def plan(si, start, goal, seed, time_limit=0.5):
     if not ss.haveExactSolutionPath():
         return None
     return og.PathGeometric(ss.getSolutionPath())
-
-
-def path_valid(si, path):
-    states = path.getStates()
-    ok = all(si.isValid(s) for s in states) and all(si.checkMotion(states[i], states[i + 1])
-                                                      for i in range(len(states) - 1))
-    del states
-    return ok
 
 
 def exact_si(world):

@@ -199,3 +199,141 @@ def sample(strategy, count):
 def polyline_length(points):
     xy = np.asarray(points, dtype=float)
     return float(np.hypot(*np.diff(xy, axis=0).T).sum()) if len(xy) > 1 else 0.0
+
+
+# -- R^n worlds: a slab with a square hole across the straight start-goal segment ---------------------------
+
+class BoxWorld:
+    """Obstacles in the unit cube ``[0, 1]^dim``: axis-aligned boxes and balls; their interiors are not free."""
+
+    def __init__(self, dim, boxes, balls):
+        self.dim = dim
+        self.lows = np.array([lo for lo, _ in boxes], dtype=float).reshape(-1, dim)
+        self.highs = np.array([hi for _, hi in boxes], dtype=float).reshape(-1, dim)
+        self.centres = np.array([c for c, _ in balls], dtype=float).reshape(-1, dim)
+        self.radii = np.array([r for _, r in balls], dtype=float)
+
+    def is_free(self, point):
+        p = np.asarray(point, dtype=float)
+        if (p < 0.0).any() or (p > 1.0).any():
+            return False
+        if ((p > self.lows) & (p < self.highs)).all(axis=1).any():
+            return False
+        return not (((self.centres - p) ** 2).sum(axis=1) < self.radii ** 2).any()
+
+    def segment_free(self, a, b, margin=1e-6):
+        """True when segment a-b stays in the cube and ``margin`` away from every obstacle (conservative)."""
+        a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+        if not (self.is_free(a) and self.is_free(b)):
+            return False
+        d = b - a
+        for lo, hi in zip(self.lows - margin, self.highs + margin):      # Liang-Barsky clipping
+            t0, t1 = 0.0, 1.0
+            for k in range(self.dim):
+                if abs(d[k]) < 1e-15:
+                    if not lo[k] <= a[k] <= hi[k]:
+                        t0, t1 = 1.0, 0.0
+                        break
+                else:
+                    ta, tb = sorted(((lo[k] - a[k]) / d[k], (hi[k] - a[k]) / d[k]))
+                    t0, t1 = max(t0, ta), min(t1, tb)
+                if t0 > t1:
+                    break
+            if t0 <= t1:
+                return False
+        for c, r in zip(self.centres, self.radii):
+            t = min(1.0, max(0.0, float(np.dot(c - a, d) / max(np.dot(d, d), 1e-300))))
+            if math.dist(a + t * d, c) < r + margin:
+                return False
+        return True
+
+    def path_free(self, points):
+        return all(self.segment_free(a, b) for a, b in zip(points[:-1], points[1:]))
+
+
+def slab_world(rng, dim, *, max_balls=4):
+    """A :class:`BoxWorld` in ``[0, 1]^dim`` whose start does not see its goal, and a valid winding path.
+
+    A slab ``x_0 in [c - h, c + h]`` (made of ``2 (dim - 1)`` boxes) crosses the
+    cube between the start (``x_0 <= 0.25``) and the goal (``x_0 >= 0.75``);
+    its square hole lies off the straight segment, and the path goes through
+    the hole, each leg cut into pieces shifted at random while they stay free.
+    Up to ``max_balls`` balls lie off the route. Returns ``(world, points)``
+    (tuples of floats); deterministic in ``rng``.
+    """
+    while True:
+        start, goal = rng.uniform(0.1, 0.9, dim), rng.uniform(0.1, 0.9, dim)
+        start[0], goal[0] = rng.uniform(0.05, 0.25), rng.uniform(0.75, 0.95)
+        c, h, w = rng.uniform(0.4, 0.6), rng.uniform(0.02, 0.05), rng.uniform(0.05, 0.12)
+        cross = start + (c - start[0]) / (goal[0] - start[0]) * (goal - start)
+        hole = rng.uniform(0.1 + w, 0.9 - w, dim)
+        if np.abs(hole[1:] - cross[1:]).max() < w + 0.03:
+            continue                                    # the straight segment would pass through the hole
+        boxes = []
+        for k in range(1, dim):
+            lo, hi = np.full(dim, -1.0), np.full(dim, 2.0)   # beyond the cube: no free seam on its faces
+            lo[0], hi[0] = c - h, c + h
+            below, above = hi.copy(), lo.copy()
+            below[k], above[k] = hole[k] - w, hole[k] + w
+            boxes += [(lo, below), (above, hi)]
+        margin = rng.uniform(0.03, 0.1)
+        p1, p2 = hole.copy(), hole.copy()
+        p1[0], p2[0] = c - h - margin, c + h + margin
+        route = [start, p1, p2, goal]
+        balls = []
+        for _ in range(int(rng.integers(0, max_balls + 1))):
+            centre, radius = rng.uniform(0, 1, dim), rng.uniform(0.03, 0.12)
+            clear = BoxWorld(dim, [], [(centre, radius + 0.02)])
+            if all(clear.segment_free(a, b) for a, b in zip(route[:-1], route[1:])):
+                balls.append((centre, radius))
+        world = BoxWorld(dim, boxes, balls)
+        points = [start]
+        for a, b in zip(route[:-1], route[1:]):
+            pieces = int(rng.integers(2, 7))
+            for k in range(1, pieces):
+                candidate = a + (b - a) * k / pieces + rng.normal(0, 0.04, dim)
+                if world.segment_free(points[-1], candidate) and world.segment_free(candidate, b):
+                    points.append(candidate)
+            points.append(b)
+        points = [tuple(map(float, p)) for p in points]
+        if world.path_free(points) and not world.segment_free(points[0], points[-1]):
+            return world, points
+
+
+# -- OMPL paths of any space (RealVector or SE(2)) as rows of floats -------------------------------------------
+
+def path_rows(si, path):
+    """A path on ``si``: its states as an ``(n, d)`` float array: the coordinates, or (x, y, yaw) for SE(2) states."""
+    states = path.getStates()
+    if states and hasattr(states[0], "getYaw"):
+        rows = [(s.getX(), s.getY(), s.getYaw()) for s in states]
+    else:
+        dim = si.getStateDimension()
+        rows = [tuple(s[k] for k in range(dim)) for s in states]
+    del states
+    return np.array(rows, dtype=float).reshape(len(rows), -1)
+
+
+def path_of_rows(si, rows):
+    """A new ``og.PathGeometric`` on ``si`` through ``rows`` (see :func:`path_rows`)."""
+    from ompl import geometric as og
+
+    path = og.PathGeometric(si)
+    state = si.allocState()
+    for row in np.asarray(rows, dtype=float):
+        if hasattr(state, "setYaw"):
+            state.setXY(float(row[0]), float(row[1]))
+            state.setYaw(float(row[2]))
+        else:
+            for k, value in enumerate(row):
+                state[k] = float(value)
+        path.append(state)            # append clones the state
+    return path
+
+
+def path_valid(si, path):
+    """Every state passes ``si.isValid`` and every segment ``si.checkMotion``: valid under si's own checkers."""
+    states = path.getStates()
+    ok = all(si.isValid(s) for s in states) and all(si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
+    del states
+    return ok
