@@ -25,7 +25,7 @@ import math
 
 import numpy as np
 import pytest
-from hypothesis import HealthCheck, assume, given, settings
+from hypothesis import HealthCheck, Phase, assume, given, settings
 from hypothesis import strategies as st
 from ompl import base as ob
 from ompl import util as ou
@@ -124,15 +124,27 @@ STRATEGIES = {
 
 
 def check_post_processor(case, name):
-    """Run ``name`` on a fresh copy of the case's path and assert the properties; the result's rows."""
-    si, before = case.si, case.rows
+    """Run ``name`` on a copy of the case's path, then on its own result, asserting the properties each time.
+
+    The second call is where "nothing changed" answers come from (PTR's result
+    is a fixpoint), so ``rewire()``'s return value is tested both ways.
+    Returns the first result's rows (None for a polygon-only post-processor).
+    """
     cls = POST_PROCESSORS[name]
     if name in POLYGON_ONLY:
         with pytest.raises(StateSpaceError):
-            cls(si)
+            cls(case.si)
         return None
-    processor = cls(si)
+    processor = cls(case.si)
     assert processor.world is None, f"{name}: took the polygon fast path on {case.kind}"
+    after = check_rewire(case, name, processor, case.rows)
+    check_rewire(case, name, processor, after)
+    return after
+
+
+def check_rewire(case, name, processor, before):
+    """One ``processor.rewire`` on a path through ``before`` (rows): the properties; the result's rows."""
+    si = case.si
     path = path_of_rows(si, before)
     length = path.length()
     checks = case.validator.checks if case.validator is not None else None
@@ -151,8 +163,9 @@ def check_post_processor(case, name):
 
 
 @pytest.mark.parametrize("kind", sorted(STRATEGIES))
-@settings(max_examples=EXAMPLES, deadline=None, suppress_health_check=[HealthCheck.too_slow,
-                                                                       HealthCheck.filter_too_much])
+# no shrinking: a smaller seed is only another world, and each example costs a second or so
+@settings(max_examples=EXAMPLES, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate],
+          suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(data=st.data())
 def test_every_post_processor_through_si(kind, data):
     case = data.draw(STRATEGIES[kind], label="case")
