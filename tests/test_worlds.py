@@ -11,7 +11,7 @@ import math
 import numpy as np
 
 from ptr_ompl import homotopic_shortest_path
-from worlds import NONTRIVIAL_SHARE, blocked_world, polyline_length, sample, worlds_with_paths
+from worlds import NONTRIVIAL_SHARE, blocked_world, polyline_length, sample, slab_world, worlds_with_paths
 
 COUNT = 100
 
@@ -44,3 +44,22 @@ def test_the_builder_is_deterministic_in_its_generator():
     (w1, p1), (w2, p2) = (blocked_world(np.random.default_rng(7)) for _ in range(2))
     assert p1 == p2 and w1.to_dict() == w2.to_dict()
     assert blocked_world(np.random.default_rng(8))[1] != p1
+
+
+def test_slab_worlds_are_valid_and_blocked_and_their_segment_test_is_conservative():
+    rng = np.random.default_rng(3)
+    for dim in (2, 3, 4):
+        free = 0
+        for _ in range(10):
+            world, points = slab_world(rng, dim)
+            assert len(points) >= 4 and world.path_free(points)
+            assert not world.segment_free(points[0], points[-1])
+            # a segment the conservative test calls free has every sampled point free
+            for _ in range(10):
+                a = rng.uniform(0, 1, dim)
+                b = a + rng.normal(0, 0.2, dim)
+                if world.segment_free(a, b):
+                    free += 1
+                    assert all(world.is_free(a + t * (b - a)) for t in np.linspace(0, 1, 100))
+            assert not world.is_free(np.full(dim, 1.5)) and not world.is_free(np.full(dim, -0.1))
+        assert free >= 10                          # the check above was not vacuous
