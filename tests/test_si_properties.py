@@ -5,7 +5,8 @@ post-processor that takes a generic ``si`` must return a path that is no
 longer than its input (in ``si.distance``), valid under the very checkers it
 was given (every state ``si.isValid``, every segment ``si.checkMotion``),
 with the start and goal states' values kept bit for bit, and ``rewire()``
-must say whether the path changed. A post-processor that needs a polygon map
+must say whether the path changed; the same again on its own result (where
+"unchanged" answers come from). A post-processor that needs a polygon map
 must refuse such an ``si`` with :class:`~ptr_ompl.errors.StateSpaceError`.
 
 The spaces and checkers:
@@ -41,7 +42,7 @@ ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
 POLYGON_ONLY = {"HomotopicShortestPath"}    # computed on the polygon map itself: refuses any other si
 COARSE = 0.02               # R2-discrete: share of the map's extent (OMPL's default is 0.01)
-ROBOT = (1.5, 0.6)          # SE2-box: W x H; the generated routes keep 1.0 from the clutter
+ROBOT = (1.5, 0.6)          # SE2-box: W x H (half-diagonal 0.81: the start and goal keep 1.0 from the clutter)
 PLAN_TIME = 1.0
 RN_RESOLUTION = 0.01
 LENGTH_TOLERANCE = 1e-9     # relative: the lengths are sums of the same si.distance calls
@@ -132,7 +133,7 @@ def check_post_processor(case, name):
     """
     cls = POST_PROCESSORS[name]
     if name in POLYGON_ONLY:
-        with pytest.raises(StateSpaceError):
+        with pytest.raises(StateSpaceError, match="PolygonMap"):      # the message names what it needs
             cls(case.si)
         return None
     processor = cls(case.si)
