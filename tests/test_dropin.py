@@ -17,7 +17,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ptr_ompl import PathError, PolygonMap, path_from_array, path_to_array
-from ptr_ompl.algorithms.dropin_walker import DropInStats, bisection_order
+from ptr_ompl.algorithms.dropin_walker import DropInStats, bisection_order, line_distance, standoff_backoff
 from ptr_ompl.algorithms.taut_dropin import taut_dropin
 from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
 from ptr_ompl.tools.dropin_study import make_maze
@@ -109,6 +109,17 @@ def test_bisection_order_is_ompls():
         assert sorted(bisection_order(nd)) == list(range(1, nd))
 
 
+def test_line_distance_and_standoff_backoff():
+    assert line_distance((0.0, 1.0), (0.0, 0.0), (2.0, 0.0), math.dist) == pytest.approx(1.0)
+    assert line_distance((5.0, -3.0), (0.0, 0.0), (2.0, 0.0), math.dist) == pytest.approx(3.0)   # the line, not the segment
+    assert line_distance((1.0, 1.0), (0.0, 0.0), (0.0, 0.0), math.dist) == pytest.approx(math.sqrt(2))
+    # lines through the origin to (10, 10 - m): the blocked state (10, 11) gets ~0.7 farther per back-off
+    lines = lambda m: None if m > 5 else line_distance((10.0, 11.0), (0.0, 0.0), (10.0, 10.0 - m), math.dist)
+    assert standoff_backoff(None, lines, 1.0, 1) == 2
+    assert standoff_backoff(None, lines, 0.1, 1) == 1           # never less than the margin
+    assert standoff_backoff(None, lines, 100.0, 1) == 1         # out of back-offs: the margin
+
+
 def test_pure_on_a_corridor():
     free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)          # a wall from below
     lin = lambda a, b, t: (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
@@ -123,6 +134,90 @@ def test_pure_on_a_corridor():
         n = count(a, b)
         assert all(free(lin(a, b, j / n)) for j in range(n + 1))
     assert stats.calls > 0 and not stats.fallback
+
+
+def _lin(a, b, t):
+    return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
+
+
+def test_farthest_first_probe_pays_for_one_free_motion():
+    # open space: the goal is the first probe tested from the start, so the jump costs the input
+    # states plus the one motion start -> goal (an ascending gallop also paid for 2, 4, 8 states ahead)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.5))
+    pts = [(1.0 + i, 5.0 + (-1) ** i) for i in range(9)]
+    stats = DropInStats()
+    out = taut_dropin(pts, lambda p: True, _lin, math.dist, count, key=lambda s: s, stats=stats)
+    assert out == [pts[0], pts[-1]]
+    assert stats.calls <= len(pts) + count(pts[0], pts[-1])
+
+
+def test_min_gain_leaves_corners_that_cannot_pay():
+    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
+    pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
+    gallop = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, max_sweeps=0)
+    stats = DropInStats()
+    lazy = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, min_gain=1.0, stats=stats)
+    assert stats.cuts == 0 and lazy == gallop
+    stats = DropInStats()
+    taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, min_gain=0.0, stats=stats)
+    assert stats.cuts > 0
+
+
+BOX = (5.0, 0.0, 15.0, 10.0)
+
+
+def _box_free(p):
+    x0, y0, x1, y1 = BOX
+    return not (x0 < p[0] < x1 and y0 <= p[1] < y1) and 0 <= p[0] <= 20 and 0 <= p[1] <= 20
+
+
+def _clips_box(a, b):
+    """Whether the segment a-b enters the open box (Liang-Barsky): the exact test the samples approximate."""
+    x0, y0, x1, y1 = BOX
+    t0, t1 = 0.0, 1.0
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    for p, q in ((-dx, a[0] - x0), (dx, x1 - a[0]), (-dy, a[1] - y0), (dy, y1 - a[1])):
+        if p == 0:
+            if q <= 0:
+                return False
+        elif p < 0:
+            t0 = max(t0, q / p)
+        else:
+            t1 = min(t1, q / p)
+    return t1 - t0 > 1e-9
+
+
+def _box_detours(n, seed):
+    """``n`` 5-point paths over a box (step 1), valid on a 50x finer walk."""
+    import random
+    rng = random.Random(seed)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
+    paths = []
+    while len(paths) < n:
+        pts = [(rng.uniform(0.5, 4.5), rng.uniform(0.5, 9)), (rng.uniform(0.5, 6), rng.uniform(11, 19)),
+               (rng.uniform(7, 13), rng.uniform(11, 19)), (rng.uniform(14, 19.5), rng.uniform(11, 19)),
+               (rng.uniform(15.5, 19.5), rng.uniform(0.5, 9))]
+        if all(_box_free(_lin(a, b, j / (50 * count(a, b)))) for a, b in zip(pts[:-1], pts[1:])
+               for j in range(50 * count(a, b) + 1)):
+            paths.append(pts)
+    return paths, count
+
+
+def test_standoff_keeps_cuts_off_the_corners_the_samples_miss():
+    # around a box with a coarse step, tight cuts and jumps clip its corners between the checker's
+    # samples; the standoff backs them off (measured here: 9/120 clipping results vs 41/120 without it)
+    paths, count = _box_detours(120, seed=0)
+    clipped = {}
+    for standoff in (0.0, 0.5):
+        clipped[standoff] = 0
+        for pts in paths:
+            out = taut_dropin(pts, _box_free, _lin, math.dist, count, key=lambda s: s, standoff=standoff)
+            assert all(_box_free(_lin(a, b, j / count(a, b))) for a, b in zip(out[:-1], out[1:])
+                       for j in range(count(a, b) + 1))
+            clipped[standoff] += any(_clips_box(a, b) for a, b in zip(out[:-1], out[1:]))
+    assert clipped[0.5] <= 0.12 * len(paths)
+    assert clipped[0.5] * 3 <= clipped[0.0]
 
 
 # -- properties through si ---------------------------------------------------------------------------------
@@ -223,6 +318,27 @@ def test_raster_mazes(seed):
     processor = TautDropIn(si)
     processor.rewire(path)
     check_result(si, before, path, processor)
+
+
+def test_generated_mazes_against_simplify_max():
+    # the drop-in targets on mazes nobody drew (pixel checker at 1/extent, stock RRT): no more calls,
+    # no longer, no more results colliding at 10x the resolution than OMPL's simplifyMax
+    from ptr_ompl.tools.dropin_study import run_mazes
+
+    rows = run_mazes(mazes=3, trials=2, seed=1, methods=("simplifyMax", "TautDropIn"), cells=5, corridor=12,
+                     time_limit=2.0)
+    total = {}
+    for r in rows:
+        t = total.setdefault(r["method"], dict(calls=0, length=0.0, fine_fail=0, own_fail=0))
+        t["calls"] += sum(r["calls"])
+        t["length"] += sum(r["lengths"])
+        t["fine_fail"] += r["fine_fail"]
+        t["own_fail"] += r["own_fail"]
+    ours, theirs = total["TautDropIn"], total["simplifyMax"]
+    assert ours["own_fail"] == 0
+    assert ours["calls"] <= theirs["calls"]
+    assert ours["length"] <= theirs["length"]
+    assert ours["fine_fail"] <= theirs["fine_fail"]
 
 
 # -- other spaces ------------------------------------------------------------------------------------------------

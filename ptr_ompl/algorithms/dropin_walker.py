@@ -6,16 +6,20 @@ states ``interpolate(a, b, j / nd)`` in bisection order, stopping at the
 first invalid one), on the very same states, caching every answer by the
 state's ``key``; :class:`Budget` stops a search after ``max_checks``
 validity calls or ``max_time`` seconds (:class:`BudgetExhausted`);
-:class:`DropInStats` counts. Used by :mod:`ptr_ompl.algorithms.taut_dropin`.
+:class:`DropInStats` counts; :func:`standoff_backoff` (over :func:`line_distance`,
+from the metric alone) sizes the back-off of a motion limited by a blocked one.
+Used by :mod:`ptr_ompl.algorithms.taut_dropin`.
 Nothing here knows about OMPL.
 """
 
 from __future__ import annotations
 
+import math
 import time
 from dataclasses import dataclass
 
-__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker"]
+__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker", "line_distance",
+           "standoff_backoff"]
 
 
 class BudgetExhausted(Exception):
@@ -127,3 +131,30 @@ class DiscreteWalker:
             self.stats.blocked += 1
             return False, 0.5
         return True, None
+
+
+def line_distance(g, a, b, distance):
+    """The distance from ``g`` to the line through ``a`` and ``b``, from the metric alone (Heron's formula)."""
+    ab, ag, bg = distance(a, b), distance(a, g), distance(b, g)
+    if ab <= 0.0:
+        return ag
+    s = 0.5 * (ab + ag + bg)
+    return 2.0 * math.sqrt(max(0.0, s * (s - ab) * (s - ag) * (s - bg))) / ab
+
+
+def standoff_backoff(g, lines, need, margin):
+    """The smallest back-off ``m >= margin`` whose line ``lines(m)`` is ``need`` farther from ``g`` than ``lines(0)``.
+
+    ``lines(m)`` gives ``(distance of g to that line)`` or None past the
+    last possible back-off; returns ``margin`` when no back-off gets there
+    (the blocked state lies near a common end of the lines).
+    """
+    d0 = lines(0)
+    m = max(1, int(margin))
+    while True:
+        d = lines(m)
+        if d is None:
+            return int(margin)
+        if d - d0 >= need:
+            return m
+        m += 1

@@ -28,23 +28,33 @@ The algorithm (:func:`taut_dropin`):
 1. **Greedy galloping shortcuts** over the input's states and the grid
    states of its motions (every ``dense`` pieces). Every input state is
    tested first (one call each); input motions are tested only as far as the
-   output keeps them (lazy validation). From an anchor ``a`` the jumps to
-   ``a + 2, a + 4, a + 8, ...`` are tested until one is blocked, then
-   ``jump_bisections`` rounds of bisection; then *far probes* (``a + 2g, a +
-   4g, ...`` and the last state, farthest first: blocked ones cost a few
-   calls, a free one jumps to the other side of an obstacle). A jump limited
-   by a blocked one right past it is backed off ``margin`` states.
-2. **Corner cutting with a margin.** At every interior vertex ``v`` (legs
-   to ``a`` and ``b``) the corner is cut by the motion between the grid
-   states ``k`` pieces from ``v`` on both legs; the largest ``k`` first (it
-   merges ``v`` away; accepted only if the same cut continued ``margin``
-   pieces further out, into the neighbouring segments, is free too), else
-   ``k`` is bisected and the largest free ``k`` backed off by ``margin``
-   pieces. Only that short motion is tested, never the legs. ``max_sweeps``
-   sweeps at most, fewer when one gains less than ``tolerance``.
-3. **Safety test.** Every motion the path takes from steps 1-2 must also
-   pass a walk on ``safety`` times as many states (the validator's own
-   states among them); otherwise the jump or cut backs off further.
+   output keeps them (lazy validation). From an anchor ``a`` the probes
+   ``a + 2, a + 4, a + 8, ...`` and the last state are tested farthest
+   first until one is free (a blocked probe costs a few calls, a free one its
+   length, so the search pays for one free motion, not for every doubling;
+   a free far probe jumps to the other side of an obstacle), then
+   ``jump_bisections`` rounds of bisection towards the blocked probe above.
+2. **Corner cutting.** At every interior vertex ``v`` (legs to ``a`` and
+   ``b``) the corner is cut by the motion between the grid states ``k``
+   pieces from ``v`` on both legs; the largest ``k`` first (it merges ``v``
+   away; accepted only if the same cut continued further out, into the
+   neighbouring segments, is free too), else ``k`` is bisected
+   (``bisections`` rounds). Only that short motion is tested, never the
+   legs. A corner whose merge would gain less than ``min_gain`` times the
+   path's length is left alone (its tests would cost more than it can
+   give). ``max_sweeps`` sweeps at most, fewer when one gains less than
+   ``tolerance``.
+3. **Standoff (the safety rule).** The checker's samples can miss the corner
+   of an obstacle that a tight motion clips between two of them; the 10x
+   finer re-check finds it. So every motion limited by a blocked one (a jump
+   short of a blocked probe, a cut short of a blocked cut, a merge whose
+   outer probe is blocked) backs off, at least ``margin`` grid pieces, until
+   its line lies ``standoff`` validator steps farther from the blocked state
+   than the tight line did (distances from the metric alone), and is tested
+   there. ``safety`` > 1 adds a walk on ``safety`` times as many states to
+   every accepted motion (off by default: on the generated mazes it cost
+   more calls than simplifyMax's total and still collided at 10x in every
+   result; the standoff did not).
 4. **Final gate.** The pieces the path keeps are tested (cache hits, up to
    rounding); if one fails, the path of step 1 is returned.
 
@@ -58,29 +68,33 @@ tested jump passes over is dropped and the result is valid.
 
 from __future__ import annotations
 
-from .dropin_walker import Budget, BudgetExhausted, DiscreteWalker, DropInStats
+from .dropin_walker import Budget, BudgetExhausted, DiscreteWalker, DropInStats, line_distance, standoff_backoff
 
 __all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SWEEPS", "DEFAULT_BISECTIONS",
-           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS"]
+           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS", "DEFAULT_STANDOFF",
+           "DEFAULT_MIN_GAIN"]
 
 DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
 DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
 DEFAULT_MAX_SWEEPS = 3
-DEFAULT_BISECTIONS = 8
-DEFAULT_SAFETY = 3          # accepted motions are also tested on this many times the validator's states
+DEFAULT_BISECTIONS = 5
+DEFAULT_SAFETY = 1          # > 1: accepted motions also walked on this many times the validator's states
 SAFETY_RETRIES = 3
-FAR_BISECTIONS = 6
+KNOWN_SLACK = 4            # a backed-off jump takes a tested one up to 1/this of the jump further back
+MAX_BACKOFF = 64           # grid steps a merge's outer probe goes at most
 DEFAULT_JUMP_BISECTIONS = 3      # rounds of step 1's bisection between the last free and first blocked jump
 DEFAULT_DENSE = 1            # step 1 also jumps between grid states of the input, every this many
 DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
+DEFAULT_MIN_GAIN = 5e-4      # share of the length: a corner whose merge would gain less is not cut
+DEFAULT_STANDOFF = 0.5       # validator steps a backed-off motion keeps farther from the blocked state than the tight one
 
 
 def _length(points, distance):
     return sum(distance(points[i], points[i + 1]) for i in range(len(points) - 1))
 
 
-def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, far=True, margin=0,
-                     jump_bisections=None):
+def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, margin=0,
+                     jump_bisections=None, standoff=0.0):
     """Step 1: galloping greedy jumps over the input states; ``checked`` collects tested (i, j) pairs.
 
     Returns the kept indices. Raises ValueError on a blocked input segment the
@@ -90,35 +104,35 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
     kept = [0]
     a = 0
     while a < n - 1:
-        blocked = set()
+        blocked = {}                     # index -> fraction of the blocked state along a -> index
+        free = set()
 
-        def free_to(j, a=a, blocked=blocked):
-            ok = walker.motion(points[a], points[j])[0]
-            if not ok:
-                blocked.add(j)
+        def free_to(j, a=a, blocked=blocked, free=free):
+            ok, t = walker.motion(points[a], points[j])
+            if ok:
+                free.add(j)
+            else:
+                blocked[j] = t
             return ok
 
-        best = None                      # farthest index known reachable from a
-        step = 2
-        lo_free = a + 1                  # not yet tested: a + 1 is reachable only if its segment is free
-        hi_blocked = None
-        j = a + step
-        while True:
-            j = min(j, n - 1)
-            if j <= a + 1:
-                break
+        # Probes a + 2, a + 4, a + 8, ... and the last state, farthest first: a blocked one costs a few
+        # calls, a free one its length, so the farthest free one is found paying for one free motion (and
+        # a free far probe jumps to the other side of an obstacle: a shorter homotopy class, often); then
+        # bisection towards the blocked probe above it.
+        probes, gap = [], 2
+        while a + gap < n - 1:
+            probes.append(a + gap)
+            gap *= 2
+        if a + 1 < n - 1:
+            probes.append(n - 1)
+        best, upper = None, None
+        for j in reversed(probes):
             if free_to(j):
                 best = j
-                lo_free = j
-                if j == n - 1:
-                    break
-                step *= 2
-                j = a + step
-            else:
-                hi_blocked = j
                 break
-        if best is not None and hi_blocked is not None:
-            lo, hi = lo_free, hi_blocked
+            upper = j
+        if best is not None and upper is not None:
+            lo, hi = best, upper
             rounds = 0
             while hi - lo > 1 and (jump_bisections is None or rounds < jump_bisections):
                 rounds += 1
@@ -127,38 +141,28 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
                     lo = best = mid
                 else:
                     hi = mid
-        if far and hi_blocked is not None:
-            # Far probes past the first blocked jump, farthest first: blocked ones cost a few calls, and a
-            # free one jumps to the other side of an obstacle (a shorter homotopy class, often).
-            probes, gap = [], 2 * (hi_blocked - a)
-            while a + gap < n - 1:
-                probes.append(a + gap)
-                gap *= 2
-            probes.append(n - 1)
-            upper = None
-            for j in reversed(probes):
-                if free_to(j):
-                    lo, hi = j, upper
-                    best = j
-                    if hi is not None:
-                        for _ in range(FAR_BISECTIONS):
-                            if hi - lo <= 1:
-                                break
-                            mid = (lo + hi) // 2
-                            if free_to(mid):
-                                lo = best = mid
-                            else:
-                                hi = mid
+        # A jump limited by a blocked one past it may graze what blocked that one: back off `margin`
+        # states, or (standoff) until the line keeps `standoff` steps farther from the nearest blocked
+        # state, and test it; with `safety` > 1 also the finer walk, backing off until one passes.
+        above = [j for j in blocked if best is not None and j > best]
+        if standoff:
+            near = [min(above)] if above else []
+        else:
+            near = [best + d for d in range(1, int(margin) + 1) if best + d in blocked] if best is not None else []
+        if margin and near and best > a + 1:
+            back = best - _jump_backoff(points, a, best, near[0], blocked[near[0]], walker, distance, margin,
+                                        standoff)
+            # a jump already tested free a little further back costs nothing; the corner cuts recover the length
+            known = [j for j in free if a + 1 < j <= back]
+            if known and back - max(known) <= max(1, (best - a) // KNOWN_SLACK):
+                back = max(known)
+            for _ in range(SAFETY_RETRIES):
+                if back <= a + 1 or free_to(back):
                     break
-                upper = j
-        # A jump limited by a blocked one just past it grazes what blocked that one: back off `margin`
-        # states (when that jump is free too), then pass the finer safety test, backing off until one does.
-        if margin and best is not None and best > a + 1 and any(best + d in blocked for d in range(1, margin + 1)):
-            back = best - margin
-            if back <= a + 1:
-                best = None
-            elif free_to(back):
-                best = back
+                back -= 1
+            else:
+                back = a + 1
+            best = back if back > a + 1 else None
         while best is not None and best > a + 1 and safety > 1 and not walker.motion(points[a], points[best],
                                                                                        refine=safety)[0]:
             best -= 1
@@ -178,6 +182,21 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
         kept.append(best)
         a = best
     return kept
+
+
+def _jump_backoff(points, a, best, jb, t, walker, distance, margin, standoff):
+    """How many states the jump ``a -> best`` backs off: enough to pass ``standoff`` steps farther from the state
+    that blocked ``a -> jb`` (at fraction ``t``) than ``a -> best`` does, at least ``margin``."""
+    if not standoff:
+        return int(margin)
+    x, y = points[a], points[jb]
+    g = y if t >= 1.0 else walker.interpolate(x, y, t)
+    step = distance(x, y) / max(1, int(walker.segment_count(x, y)))
+
+    def lines(m):
+        return None if best - m <= a + 1 else line_distance(g, x, points[best - m], distance)
+
+    return standoff_backoff(g, lines, standoff * step, margin)
 
 
 class _Segment:
@@ -200,17 +219,29 @@ class _Segment:
         return self.i0 == 0 and self.i1 == self.n
 
 
-def _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety, outer):
+def _blocked_state(p, q, walker, interpolate):
+    """None if ``p`` and the motion ``p -> q`` are valid, else the first invalid state found."""
+    if not walker.valid(p):
+        return p
+    free, t = walker.motion(p, q)
+    if free:
+        return None
+    return q if t >= 1.0 else interpolate(p, q, t)
+
+
+def _cut(a, v, b, left, right, walker, interpolate, distance, margin, bisections, safety, outer, standoff=0.0):
     """Step 2 at one vertex: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from ``v`` along its legs.
 
     ``left`` carries ``a -> v`` and ``right`` ``v -> b``. The largest ``k``
     (which merges ``v`` away) is tried first, then ``k`` is bisected; the
-    accepted ``k`` is backed off by ``margin`` grid steps when the cut was
-    limited by a blocked one, and re-tested.
+    accepted ``k`` is backed off from the last blocked one by ``margin`` grid
+    steps, or more: until its line lies ``standoff`` validator steps farther
+    from the blocked state than the largest free cut's; and re-tested.
     """
     kmax = min(left.i1 - left.i0, right.i1 - right.i0)
     if kmax < 1:
         return None
+    step = min(distance(left.x, left.y) / left.n, distance(right.x, right.y) / right.n)
 
     def points(k):
         p = a if k == left.i1 - left.i0 else interpolate(left.x, left.y, (left.i1 - k) / left.n)
@@ -219,33 +250,50 @@ def _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety, 
 
     def test(k):
         p, q = points(k)
-        free = walker.valid(p) and walker.valid(q) and walker.motion(p, q)[0]
-        return p, q, free
+        return p, q, _blocked_state(p, q, walker, interpolate)
 
-    p, q, free = test(kmax)
+    p, q, hit = test(kmax)
     lo, hi = 0, kmax
     found = None
-    if free:
-        # A merge has no blocked cut beyond it to back off from: probe the line `margin` grid
-        # steps further out (into the neighbouring segments) and merge only if it is free too.
-        probe = outer(int(margin)) if margin else None
-        if probe is None or (walker.valid(probe[0]) and walker.valid(probe[1])
-                             and walker.motion(probe[0], probe[1])[0]):
-            if safety == 1 or walker.motion(p, q, refine=safety)[0]:
-                return kmax, p, q
-        lo, hi, found = kmax, kmax + int(margin), (kmax, p, q)
+    if hit is None:
+        # A merge has no blocked cut beyond it to back off from: probe the line a few grid steps
+        # further out (into the neighbouring segments) and merge only if it is free too.
+        m = int(margin)
+        if margin and standoff:
+            need = standoff * step
+            while m < MAX_BACKOFF:
+                probe = outer(m)
+                if probe is None or 0.5 * (line_distance(probe[0], p, q, distance)
+                                           + line_distance(probe[1], p, q, distance)) >= need:
+                    break
+                m += 1
+        probe = outer(m) if margin else None
+        if probe is not None:
+            hit = _blocked_state(probe[0], probe[1], walker, interpolate)
+        if hit is None and (safety == 1 or walker.motion(p, q, refine=safety)[0]):
+            return kmax, p, q
+        lo, hi, found = kmax, kmax + 1, (kmax, p, q)
     rounds = 0
     while hi - lo > 1 and rounds < bisections:
         rounds += 1
         mid = (lo + hi) // 2
-        p, q, free = test(mid)
-        if free:
+        p, q, blocked_at = test(mid)
+        if blocked_at is None:
             lo, found = mid, (mid, p, q)
         else:
-            hi = mid
+            hi, hit = mid, blocked_at
     if found is None:
         return None
-    k = lo - int(margin)
+    back = int(margin)
+    if standoff and hit is not None and margin:
+        def lines(m):
+            if lo - m < 1:
+                return None
+            pm, qm = points(lo - m)
+            return line_distance(hit, pm, qm, distance)
+
+        back = standoff_backoff(hit, lines, standoff * step, margin)
+    k = lo - back
     for k in range(k, max(0, k - SAFETY_RETRIES), -1):
         p, q = points(k)
         if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
@@ -257,8 +305,8 @@ def _outer_probe(path, segs, i, m, interpolate):
     """The merge at ``path[i]`` continued ``m`` grid steps past ``path[i - 1]`` and ``path[i + 1]``.
 
     On the shorter leg the end moves back along the segment before (after) it;
-    on the longer leg further along that leg. None when the merge ends at the
-    path's start or goal (there is nothing beyond it to probe).
+    on the longer leg further along that leg. At the path's start or goal
+    that end stays (the probe turns about it); None when both do.
     """
     left, right = segs[i - 1], segs[i]
     kl, kr = left.i1 - left.i0, right.i1 - right.i0
@@ -273,7 +321,7 @@ def _outer_probe(path, segs, i, m, interpolate):
         else:
             m2 = m
         if i - 2 < 0:
-            return None
+            return path[0]                       # the start stays: the probe turns about it
         s = segs[i - 2]
         return interpolate(s.x, s.y, max(s.i0, s.i1 - m2) / s.n)
 
@@ -286,18 +334,18 @@ def _outer_probe(path, segs, i, m, interpolate):
         else:
             m2 = m
         if i + 1 >= len(segs):
-            return None
+            return path[-1]
         s = segs[i + 1]
         return interpolate(s.x, s.y, min(s.i1, s.i0 + m2) / s.n)
 
     p, q = beyond_left(), beyond_right()
-    if p is None or q is None:
+    if p is path[0] and q is path[-1]:
         return None
     return p, q
 
 
 def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety, margin, *,
-                    adjacent_known, jump_bisections=None):
+                    adjacent_known, jump_bisections=None, standoff=0.0):
     """Greedy galloping shortcuts over ``path``'s states and its segments' grid states every ``dense`` pieces.
 
     Returns the new ``(path, segs)``; a jump between neighbouring candidates
@@ -314,7 +362,7 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
     cand.append(path[-1])
     where.append((len(segs), None))
     kept = _greedy_shortcut(cand, walker, distance, set(), safety, adjacent_known=adjacent_known, margin=margin,
-                            jump_bisections=jump_bisections)
+                            jump_bisections=jump_bisections, standoff=standoff)
     new_path, new_segs = [cand[kept[0]]], []
     for u, w in zip(kept[:-1], kept[1:]):
         (k, j), (k2, j2) = where[u], where[w]
@@ -332,12 +380,15 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                 margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS,
                 bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
                 rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
-                check_motion=None, stats=None):
+                standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, check_motion=None, stats=None):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
-    objects). ``margin`` is in grid pieces (about one validator step each);
-    ``safety`` the refinement of the extra walk on accepted motions (1: none);
+    objects). ``margin`` is in grid pieces (about one validator step each)
+    and ``standoff`` in validator steps (0: back off ``margin`` only, and a
+    jump only when the state right past it is blocked); ``min_gain`` is a
+    share of the path's length (0: try every corner); ``safety`` the
+    refinement of an extra walk on accepted motions (1: none);
     ``check_motion(a, b)``, when given, must also accept every motion (a
     non-discrete motion validator). See the module docstring for the steps,
     budgets and what a colliding input gets (``ValueError``, or dropped).
@@ -360,11 +411,12 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     # Step 1 runs over the input's states and, with `dense`, the grid states of its motions every
     # `dense` pieces; a jump between neighbours there is a piece of an input motion.
     n0 = [max(1, int(segment_count(points[s], points[s + 1]))) for s in range(n - 1)]
-    segs = [_Segment(points[s], points[s + 1], n0[s], 0, n0[s]) for s in range(n - 1)]
+    segs = [_Segment(points[s], points[s + 1], n0[s], 0, n0[s], "input") for s in range(n - 1)]
     path = list(points)
     try:
         path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
-                                     margin, adjacent_known=False, jump_bisections=jump_bisections)
+                                     margin, adjacent_known=False, jump_bisections=jump_bisections,
+                                     standoff=standoff)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
         return points                            # the input, unchanged (nothing verified beyond its states)
@@ -377,7 +429,8 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
             if round_:
                 # shortcuts over the tightened path's states can leave its homotopy class for a shorter one
                 path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense,
-                                             safety, margin, adjacent_known=True, jump_bisections=jump_bisections)
+                                             safety, margin, adjacent_known=True, jump_bisections=jump_bisections,
+                                             standoff=standoff)
                 current = _length(path, distance)
             for _ in range(max_sweeps):
                 stats.sweeps += 1
@@ -386,8 +439,11 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                 while i < len(path) - 1:
                     a, v, b = path[i - 1], path[i], path[i + 1]
                     left, right = segs[i - 1], segs[i]
-                    cut = _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety,
-                               lambda m, i=i: _outer_probe(path, segs, i, m, interpolate))
+                    if min_gain and distance(a, v) + distance(v, b) - distance(a, b) < min_gain * current:
+                        i += 1               # no cut here can gain what its tests would cost
+                        continue
+                    cut = _cut(a, v, b, left, right, walker, interpolate, distance, margin, bisections, safety,
+                               lambda m, i=i: _outer_probe(path, segs, i, m, interpolate), standoff=standoff)
                     if cut is None:
                         i += 1
                         continue

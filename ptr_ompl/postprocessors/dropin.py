@@ -21,8 +21,10 @@ from ..algorithms.taut_dropin import (
     DEFAULT_JUMP_BISECTIONS,
     DEFAULT_MARGIN,
     DEFAULT_MAX_SWEEPS,
+    DEFAULT_MIN_GAIN,
     DEFAULT_ROUNDS,
     DEFAULT_SAFETY,
+    DEFAULT_STANDOFF,
     DEFAULT_TOLERANCE,
     taut_dropin,
 )
@@ -54,14 +56,17 @@ def _check_optional(value, name, *, integer=False, minimum=0.0):
 
 
 class TautDropIn(PathPostProcessor):
-    """Greedy galloping shortcuts, then corners cut with a safety margin, all through ``si.isValid``.
+    """Greedy galloping shortcuts, then corners cut, backed off from what blocked them, all through ``si.isValid``.
 
     See :mod:`ptr_ompl.algorithms.taut_dropin`. Every motion it accepts is tested on the
-    same states as ``si.checkMotion`` with OMPL's discrete validator, plus
-    (``safety`` > 1) on ``safety`` times as many; with any other motion
-    validator (exact, user-written) ``si.checkMotion`` also has the last word
-    on every motion. Cuts and limited jumps keep ``margin`` grid pieces from
-    the last blocked one. It never returns a longer path and keeps the start
+    same states as ``si.checkMotion`` with OMPL's discrete validator; with any
+    other motion validator (exact, user-written) ``si.checkMotion`` also has
+    the last word on every motion. A jump or cut limited by a blocked one
+    backs off at least ``margin`` grid pieces and until its line lies
+    ``standoff`` validator steps farther from the blocked state (the checker's
+    samples can miss an obstacle corner that a tight motion clips); with
+    ``safety`` > 1 every accepted motion also passes a walk on ``safety``
+    times as many states. It never returns a longer path and keeps the start
     and goal states' values exactly. It always goes through ``si``, also on a
     polygon map (it ignores the polygon fast path).
 
@@ -72,12 +77,15 @@ class TautDropIn(PathPostProcessor):
     output needs raises PathError. ``check_input`` is accepted for symmetry
     and ignored: this validation is always on.
 
-    Keywords: ``margin`` (grid pieces, default 1), ``safety`` (default 3),
-    ``max_sweeps`` (3), ``jump_bisections`` (3), ``dense`` (1), ``rounds``
-    (1), ``max_checks`` (validity calls) and ``max_time`` (seconds): when a
-    budget runs out the search stops, the pieces not yet tested are tested,
-    and the best valid path so far is returned. ``dropin_stats`` holds the
-    calls, motion tests, cache hits, sweeps and cuts of the last call.
+    Keywords: ``margin`` (grid pieces, default 1), ``standoff`` (validator
+    steps, 0.5), ``safety`` (default 1: no finer walk), ``min_gain`` (share
+    of the length a corner's merge must be able to gain to be tried,
+    0.0005), ``max_sweeps`` (3), ``bisections`` (5), ``jump_bisections`` (3),
+    ``dense`` (1), ``rounds`` (1), ``max_checks`` (validity calls) and
+    ``max_time`` (seconds): when a budget runs out the search stops, the
+    pieces not yet tested are tested, and the best valid path so far is
+    returned. ``dropin_stats`` holds the calls, motion tests, cache hits,
+    sweeps and cuts of the last call.
     """
 
     name = "TautDropIn"
@@ -85,7 +93,8 @@ class TautDropIn(PathPostProcessor):
     def __init__(self, si, *, clearance=0.0, check_input=True, margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE,
                  max_sweeps=DEFAULT_MAX_SWEEPS, bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None,
                  safety=None, rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE,
-                 jump_bisections=DEFAULT_JUMP_BISECTIONS):
+                 jump_bisections=DEFAULT_JUMP_BISECTIONS, standoff=DEFAULT_STANDOFF,
+                 min_gain=DEFAULT_MIN_GAIN):
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.clearance > 0.0:
             # on a polygon map the base class would accept it, but every test here is si.isValid's
@@ -101,6 +110,8 @@ class TautDropIn(PathPostProcessor):
         self.rounds = _check_optional(rounds, "rounds", integer=True, minimum=1)
         self.dense = _check_optional(dense, "dense", integer=True, minimum=1)
         self.jump_bisections = _check_optional(jump_bisections, "jump_bisections", integer=True)
+        self.standoff = _check_optional(standoff, "standoff")
+        self.min_gain = _check_optional(min_gain, "min_gain")
         self.dropin_stats = DropInStats()
 
     def rewire(self, path):
@@ -138,7 +149,8 @@ class TautDropIn(PathPostProcessor):
                               key=state_key(si), margin=self.margin,
                               tolerance=self.tolerance, max_sweeps=self.max_sweeps, bisections=self.bisections,
                               max_checks=self.max_checks, max_time=self.max_time, safety=self.safety, rounds=self.rounds,
-                              dense=self.dense, jump_bisections=self.jump_bisections, stats=dstats,
+                              dense=self.dense, jump_bisections=self.jump_bisections, standoff=self.standoff,
+                              min_gain=self.min_gain, stats=dstats,
                               check_motion=si.checkMotion if custom else None)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
