@@ -134,6 +134,8 @@ def test_pure_on_a_corridor():
         n = count(a, b)
         assert all(free(lin(a, b, j / n)) for j in range(n + 1))
     assert stats.calls > 0 and not stats.fallback
+    assert set(stats.phase_calls) == {"input", "jumps", "cuts", "gate"}
+    assert sum(stats.phase_calls.values()) == stats.calls and stats.phase_calls["input"] == len(pts)
 
 
 def _lin(a, b, t):

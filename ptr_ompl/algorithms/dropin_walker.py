@@ -16,7 +16,7 @@ from __future__ import annotations
 
 import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 __all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker", "line_distance",
            "standoff_backoff"]
@@ -28,9 +28,10 @@ class BudgetExhausted(Exception):
 
 @dataclass
 class DropInStats:
-    """What one call did: validity calls, motion tests (free / blocked), cache hits, sweeps."""
+    """What one call did: validity calls (``phase_calls``: per phase), motion tests (free / blocked), cache hits."""
 
     calls: int = 0
+    phase_calls: dict = field(default_factory=dict)    # "input", "jumps", "cuts", "gate" -> validity calls
     motions: int = 0
     blocked: int = 0
     cache_hits: int = 0

@@ -93,6 +93,12 @@ def _length(points, distance):
     return sum(distance(points[i], points[i + 1]) for i in range(len(points) - 1))
 
 
+def _tally(stats, phase):
+    """Charge the validity calls made since the last tally to ``phase`` in ``stats.phase_calls``."""
+    spent = stats.calls - sum(stats.phase_calls.values())
+    stats.phase_calls[phase] = stats.phase_calls.get(phase, 0) + spent
+
+
 def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, margin=0,
                      jump_bisections=None, standoff=0.0):
     """Step 1: galloping greedy jumps over the input states; ``checked`` collects tested (i, j) pairs.
@@ -407,6 +413,7 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
         if not walker.valid(x):
             raise ValueError(f"state {i} of the input path is invalid")
     budget.enforced = True
+    _tally(stats, "input")
     input_length = _length(points, distance)
     # Step 1 runs over the input's states and, with `dense`, the grid states of its motions every
     # `dense` pieces; a jump between neighbours there is a piece of an input motion.
@@ -419,7 +426,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                                      standoff=standoff)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
+        _tally(stats, "jumps")
         return points                            # the input, unchanged (nothing verified beyond its states)
+    _tally(stats, "jumps")
     base = list(path)
     if _length(base, distance) > input_length:   # cannot happen (jumps are straight); kept as a guard
         raise AssertionError("step 1 lengthened the path")
@@ -432,6 +441,7 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                                              safety, margin, adjacent_known=True, jump_bisections=jump_bisections,
                                              standoff=standoff)
                 current = _length(path, distance)
+                _tally(stats, "jumps")
             for _ in range(max_sweeps):
                 stats.sweeps += 1
                 before = current
@@ -469,8 +479,10 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                     i += max(1, len(new_states))
                 if before - current <= tolerance * before:
                     break
+                _tally(stats, "cuts")
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
+    _tally(stats, "cuts")
     # Step 3: the final gate on the pieces (mostly cache hits; the budget no longer applies).
     budget.enforced = False
     for k in range(len(path) - 1):
@@ -478,7 +490,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
             x = path[k + 1]
             if not (walker.valid(x) and walker.motion(path[k], x)[0]):
                 stats.fallback = True
+                _tally(stats, "gate")
                 return base
+    _tally(stats, "gate")
     out = list(path)
     stats.segments = segs
     if _length(out, distance) > _length(base, distance):

@@ -10,7 +10,10 @@ at resolution 0.01. Reported per map and method: median validity-checker calls
 (counted inside the checker), mean length / the best mean length of a method
 whose results all pass the run's own checker, median time, and how many
 results collide when re-checked on the same states at 10x the resolution
-(0.001) and exactly (``world.segment_free`` on every segment).
+(0.001) and exactly (``world.segment_free`` on every segment). A second table
+gives a drop-in post-processor's median calls per phase (``DropInStats.phase_calls``:
+input validation, jumps, corner cuts, final gate). ``--mazes N``: generated raster
+mazes with a pixel checker instead (:func:`run_mazes`).
 """
 
 from __future__ import annotations
@@ -29,7 +32,7 @@ from ..adapters import path_from_array, path_to_array, seed_ompl
 from ..maps import bundled_map_names, load_map
 from .worlds import plan_exact_path
 
-__all__ = ["counted_space_information", "run_study", "format_table", "main", "METHODS"]
+__all__ = ["counted_space_information", "run_study", "run_mazes", "format_table", "format_phases", "main", "METHODS"]
 
 DEFAULT_RESOLUTION = 0.01
 RECHECK_FACTOR = 10
@@ -71,7 +74,9 @@ def _run_method(si, path, method):
         for item in filter(None, options.split(",")):
             key, _, value = item.partition("=")
             kwargs[key] = None if value == "None" else (float(value) if "." in value else int(value))
-        POST_PROCESSORS[name](si, **kwargs).rewire(path)
+        processor = POST_PROCESSORS[name](si, **kwargs)
+        processor.rewire(path)
+        return getattr(processor, "dropin_stats", None)
 
 
 def _path_length(xy):
@@ -96,14 +101,16 @@ def _measure(name, methods, inputs, si, counter, fine, exact_free, seed_base, re
     rows = []
     for method in methods:
         row = dict(map=name, method=method, calls=[], lengths=[], seconds=[], own_fail=0, fine_fail=0,
-                   exact_fail=0, paths=len(inputs))
+                   exact_fail=0, paths=len(inputs), phases=[])
         for trial, xy in enumerate(inputs):
             seed_ompl((seed_base + trial) % 1_000_000)
             path = path_from_array(si, xy)
             counter.calls = 0
             start = time.perf_counter()
-            _run_method(si, path, method)
+            dstats = _run_method(si, path, method)
             row["seconds"].append(time.perf_counter() - start)
+            if dstats is not None:
+                row["phases"].append(dict(dstats.phase_calls))
             row["calls"].append(counter.calls)
             out = path_to_array(path)
             del path
@@ -258,6 +265,16 @@ def format_table(rows):
     return "\n".join(lines)
 
 
+def format_phases(rows):
+    """Markdown: per map and drop-in method, median validity calls per phase (input, jumps, cuts, gate)."""
+    lines = ["| map | method | input | jumps | cuts | gate |", "| --- | --- | ---: | ---: | ---: | ---: |"]
+    for r in rows:
+        if r["phases"]:
+            cells = [statistics.median(p.get(k, 0) for p in r["phases"]) for k in ("input", "jumps", "cuts", "gate")]
+            lines.append(f"| {r['map']} | {r['method']} | " + " | ".join(f"{c:,.0f}" for c in cells) + " |")
+    return "\n".join(lines) if len(lines) > 2 else ""
+
+
 def main(argv=None):
     parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.dropin_study", description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=20)
@@ -276,6 +293,7 @@ def main(argv=None):
               f"OMPL's DiscreteMotionValidator at 1/extent; RRT at its default range, {args.trials} trials per maze, "
               f"seed {args.seed}; 'fail exact' = a pixel-level collision on a 0.05 px walk\n")
         print(format_table(rows))
+        print("\n" + format_phases(rows))
         return 0
     rows = run_study(trials=args.trials, seed=args.seed, maps=args.maps, methods=args.methods,
                      resolution=args.resolution,
@@ -283,6 +301,7 @@ def main(argv=None):
     print(f"Drop-in case: world.is_free behind OMPL's DiscreteMotionValidator at resolution {args.resolution:g}; "
           f"RRT (range = step) paths, {args.trials} trials per map, seed {args.seed}\n")
     print(format_table(rows))
+    print("\n" + format_phases(rows))
     return 0
 
 
