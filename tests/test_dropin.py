@@ -166,6 +166,30 @@ def test_min_gain_leaves_corners_that_cannot_pay():
     assert stats.cuts > 0
 
 
+def test_long_shortcuts_largest_saving_first_within_the_budget():
+    from ptr_ompl.algorithms.dropin_corners import long_shortcuts
+    from ptr_ompl.algorithms.dropin_walker import DiscreteWalker, Segment
+
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
+    wall = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 5.0)       # blocks the bottom line only
+
+    def run(free, tests):
+        path = [(0.0, 9.0), (0.0, 0.0), (10.0, 0.0), (10.0, 9.0), (12.0, 9.0)]
+        segs = [Segment(a, b, count(a, b), 0, count(a, b)) for a, b in zip(path[:-1], path[1:])]
+        stats = DropInStats()
+        taken = long_shortcuts(path, segs, DiscreteWalker(free, _lin, count, key=lambda s: s, stats=stats),
+                               math.dist, count, tests)
+        assert len(segs) == len(path) - 1 and all(s.x == a and s.y == b for s, a, b in zip(segs, path, path[1:]))
+        return path, taken, stats
+
+    path, taken, _ = run(lambda p: True, 5)
+    assert taken == 1 and path == [(0.0, 9.0), (12.0, 9.0)]        # the largest saving is the whole detour
+    path, taken, stats = run(wall, 0)
+    assert taken == 0 and stats.calls == 0
+    path, taken, _ = run(wall, 1)                                    # (0, 9) -> (12, 9) is free: the same
+    assert path == [(0.0, 9.0), (12.0, 9.0)]
+
+
 BOX = (5.0, 0.0, 15.0, 10.0)
 
 

@@ -18,8 +18,8 @@ import math
 import time
 from dataclasses import dataclass, field
 
-__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker", "line_distance",
-           "standoff_backoff"]
+__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker", "Segment", "tally",
+           "line_distance", "standoff_backoff"]
 
 
 class BudgetExhausted(Exception):
@@ -159,3 +159,29 @@ def standoff_backoff(g, lines, need, margin):
         if d - d0 >= need:
             return m
         m += 1
+
+
+def tally(stats, phase):
+    """Charge the validity calls made since the last tally to ``phase`` in ``stats.phase_calls``."""
+    spent = stats.calls - sum(stats.phase_calls.values())
+    stats.phase_calls[phase] = stats.phase_calls.get(phase, 0) + spent
+
+
+class Segment:
+    """A path segment lying on a tested motion ``x -> y`` (``n`` pieces): from grid index ``i0`` to ``i1``.
+
+    ``x``, ``y`` are the tested motion's end states; the segment's own end
+    states are its grid states ``interpolate(x, y, i / n)`` (the objects are
+    passed in, never recomputed). A piece of a tested motion cut at its grid
+    states is tested by OMPL's validator on (up to rounding) the same states
+    the motion's test used: its ``validSegmentCount`` is ``i1 - i0``.
+    """
+
+    __slots__ = ("x", "y", "n", "i0", "i1", "origin")
+
+    def __init__(self, x, y, n, i0, i1, origin="shortcut"):
+        self.x, self.y, self.n, self.i0, self.i1, self.origin = x, y, n, i0, i1, origin
+
+    @property
+    def whole(self):
+        return self.i0 == 0 and self.i1 == self.n

@@ -44,7 +44,13 @@ The algorithm (:func:`taut_dropin`):
    path's length is left alone (its tests would cost more than it can
    give). ``max_sweeps`` sweeps at most, fewer when one gains less than
    ``tolerance``.
-3. **Standoff (the safety rule).** The checker's samples can miss the corner
+3. **Long shortcuts.** The motions between two vertices of the path that
+   would save the most (at least 5% of the length) are tested, largest
+   saving first, ``long_tests`` at most (a blocked one costs a few calls):
+   a free one leaves the homotopy class that the input and the greedy jumps
+   stayed in (an RRT path around the far side of an obstacle); then step 2
+   again.
+4. **Standoff (the safety rule).** The checker's samples can miss the corner
    of an obstacle that a tight motion clips between two of them; the 10x
    finer re-check finds it. So every motion limited by a blocked one (a jump
    short of a blocked probe, a cut short of a blocked cut, a merge whose
@@ -55,7 +61,7 @@ The algorithm (:func:`taut_dropin`):
    every accepted motion (off by default: on the generated mazes it cost
    more calls than simplifyMax's total and still collided at 10x in every
    result; the standoff did not).
-4. **Final gate.** The pieces the path keeps are tested (cache hits, up to
+5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
    rounding); if one fails, the path of step 1 is returned.
 
 Budgets: ``max_checks`` (validity-checker calls) and ``max_time`` (seconds)
@@ -68,35 +74,30 @@ tested jump passes over is dropped and the result is valid.
 
 from __future__ import annotations
 
-from .dropin_walker import Budget, BudgetExhausted, DiscreteWalker, DropInStats, line_distance, standoff_backoff
+from .dropin_corners import SAFETY_RETRIES, long_shortcuts, sweep_corners
+from .dropin_walker import (Budget, BudgetExhausted, DiscreteWalker, DropInStats, Segment, line_distance, standoff_backoff,
+                            tally)
 
 __all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SWEEPS", "DEFAULT_BISECTIONS",
            "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS", "DEFAULT_STANDOFF",
-           "DEFAULT_MIN_GAIN"]
+           "DEFAULT_MIN_GAIN", "DEFAULT_LONG_TESTS"]
 
 DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
 DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
 DEFAULT_MAX_SWEEPS = 3
 DEFAULT_BISECTIONS = 5
 DEFAULT_SAFETY = 1          # > 1: accepted motions also walked on this many times the validator's states
-SAFETY_RETRIES = 3
 KNOWN_SLACK = 4            # a backed-off jump takes a tested one up to 1/this of the jump further back
-MAX_BACKOFF = 64           # grid steps a merge's outer probe goes at most
 DEFAULT_JUMP_BISECTIONS = 3      # rounds of step 1's bisection between the last free and first blocked jump
 DEFAULT_DENSE = 1            # step 1 also jumps between grid states of the input, every this many
 DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
+DEFAULT_LONG_TESTS = 128     # motions between vertices tested for a shortcut out of the homotopy class
 DEFAULT_MIN_GAIN = 5e-4      # share of the length: a corner whose merge would gain less is not cut
 DEFAULT_STANDOFF = 0.5       # validator steps a backed-off motion keeps farther from the blocked state than the tight one
 
 
 def _length(points, distance):
     return sum(distance(points[i], points[i + 1]) for i in range(len(points) - 1))
-
-
-def _tally(stats, phase):
-    """Charge the validity calls made since the last tally to ``phase`` in ``stats.phase_calls``."""
-    spent = stats.calls - sum(stats.phase_calls.values())
-    stats.phase_calls[phase] = stats.phase_calls.get(phase, 0) + spent
 
 
 def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, margin=0,
@@ -205,151 +206,6 @@ def _jump_backoff(points, a, best, jb, t, walker, distance, margin, standoff):
     return standoff_backoff(g, lines, standoff * step, margin)
 
 
-class _Segment:
-    """A path segment lying on a tested motion ``x -> y`` (``n`` pieces): from grid index ``i0`` to ``i1``.
-
-    ``x``, ``y`` are the tested motion's end states; the segment's own end
-    states are its grid states ``interpolate(x, y, i / n)`` (the objects are
-    passed in, never recomputed). A piece of a tested motion cut at its grid
-    states is tested by OMPL's validator on (up to rounding) the same states
-    the motion's test used: its ``validSegmentCount`` is ``i1 - i0``.
-    """
-
-    __slots__ = ("x", "y", "n", "i0", "i1", "origin")
-
-    def __init__(self, x, y, n, i0, i1, origin="shortcut"):
-        self.x, self.y, self.n, self.i0, self.i1, self.origin = x, y, n, i0, i1, origin
-
-    @property
-    def whole(self):
-        return self.i0 == 0 and self.i1 == self.n
-
-
-def _blocked_state(p, q, walker, interpolate):
-    """None if ``p`` and the motion ``p -> q`` are valid, else the first invalid state found."""
-    if not walker.valid(p):
-        return p
-    free, t = walker.motion(p, q)
-    if free:
-        return None
-    return q if t >= 1.0 else interpolate(p, q, t)
-
-
-def _cut(a, v, b, left, right, walker, interpolate, distance, margin, bisections, safety, outer, standoff=0.0):
-    """Step 2 at one vertex: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from ``v`` along its legs.
-
-    ``left`` carries ``a -> v`` and ``right`` ``v -> b``. The largest ``k``
-    (which merges ``v`` away) is tried first, then ``k`` is bisected; the
-    accepted ``k`` is backed off from the last blocked one by ``margin`` grid
-    steps, or more: until its line lies ``standoff`` validator steps farther
-    from the blocked state than the largest free cut's; and re-tested.
-    """
-    kmax = min(left.i1 - left.i0, right.i1 - right.i0)
-    if kmax < 1:
-        return None
-    step = min(distance(left.x, left.y) / left.n, distance(right.x, right.y) / right.n)
-
-    def points(k):
-        p = a if k == left.i1 - left.i0 else interpolate(left.x, left.y, (left.i1 - k) / left.n)
-        q = b if k == right.i1 - right.i0 else interpolate(right.x, right.y, (right.i0 + k) / right.n)
-        return p, q
-
-    def test(k):
-        p, q = points(k)
-        return p, q, _blocked_state(p, q, walker, interpolate)
-
-    p, q, hit = test(kmax)
-    lo, hi = 0, kmax
-    found = None
-    if hit is None:
-        # A merge has no blocked cut beyond it to back off from: probe the line a few grid steps
-        # further out (into the neighbouring segments) and merge only if it is free too.
-        m = int(margin)
-        if margin and standoff:
-            need = standoff * step
-            while m < MAX_BACKOFF:
-                probe = outer(m)
-                if probe is None or 0.5 * (line_distance(probe[0], p, q, distance)
-                                           + line_distance(probe[1], p, q, distance)) >= need:
-                    break
-                m += 1
-        probe = outer(m) if margin else None
-        if probe is not None:
-            hit = _blocked_state(probe[0], probe[1], walker, interpolate)
-        if hit is None and (safety == 1 or walker.motion(p, q, refine=safety)[0]):
-            return kmax, p, q
-        lo, hi, found = kmax, kmax + 1, (kmax, p, q)
-    rounds = 0
-    while hi - lo > 1 and rounds < bisections:
-        rounds += 1
-        mid = (lo + hi) // 2
-        p, q, blocked_at = test(mid)
-        if blocked_at is None:
-            lo, found = mid, (mid, p, q)
-        else:
-            hi, hit = mid, blocked_at
-    if found is None:
-        return None
-    back = int(margin)
-    if standoff and hit is not None and margin:
-        def lines(m):
-            if lo - m < 1:
-                return None
-            pm, qm = points(lo - m)
-            return line_distance(hit, pm, qm, distance)
-
-        back = standoff_backoff(hit, lines, standoff * step, margin)
-    k = lo - back
-    for k in range(k, max(0, k - SAFETY_RETRIES), -1):
-        p, q = points(k)
-        if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
-            return k, p, q
-    return None
-
-
-def _outer_probe(path, segs, i, m, interpolate):
-    """The merge at ``path[i]`` continued ``m`` grid steps past ``path[i - 1]`` and ``path[i + 1]``.
-
-    On the shorter leg the end moves back along the segment before (after) it;
-    on the longer leg further along that leg. At the path's start or goal
-    that end stays (the probe turns about it); None when both do.
-    """
-    left, right = segs[i - 1], segs[i]
-    kl, kr = left.i1 - left.i0, right.i1 - right.i0
-    k = min(kl, kr)
-
-    def beyond_left():
-        if kl > k:
-            j = left.i1 - k - m
-            if j >= left.i0:
-                return interpolate(left.x, left.y, j / left.n)
-            m2 = left.i0 - j
-        else:
-            m2 = m
-        if i - 2 < 0:
-            return path[0]                       # the start stays: the probe turns about it
-        s = segs[i - 2]
-        return interpolate(s.x, s.y, max(s.i0, s.i1 - m2) / s.n)
-
-    def beyond_right():
-        if kr > k:
-            j = right.i0 + k + m
-            if j <= right.i1:
-                return interpolate(right.x, right.y, j / right.n)
-            m2 = j - right.i1
-        else:
-            m2 = m
-        if i + 1 >= len(segs):
-            return path[-1]
-        s = segs[i + 1]
-        return interpolate(s.x, s.y, min(s.i1, s.i0 + m2) / s.n)
-
-    p, q = beyond_left(), beyond_right()
-    if p is path[0] and q is path[-1]:
-        return None
-    return p, q
-
-
 def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety, margin, *,
                     adjacent_known, jump_bisections=None, standoff=0.0):
     """Greedy galloping shortcuts over ``path``'s states and its segments' grid states every ``dense`` pieces.
@@ -374,10 +230,10 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
         (k, j), (k2, j2) = where[u], where[w]
         if w == u + 1:                           # a piece of segment k
             seg = segs[k]
-            new_segs.append(_Segment(seg.x, seg.y, seg.n, j, j2 if k2 == k else seg.i1, seg.origin))
+            new_segs.append(Segment(seg.x, seg.y, seg.n, j, j2 if k2 == k else seg.i1, seg.origin))
         else:
             n_uw = max(1, int(segment_count(cand[u], cand[w])))
-            new_segs.append(_Segment(cand[u], cand[w], n_uw, 0, n_uw))
+            new_segs.append(Segment(cand[u], cand[w], n_uw, 0, n_uw))
         new_path.append(cand[w])
     return new_path, new_segs
 
@@ -386,14 +242,16 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                 margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS,
                 bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
                 rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
-                standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, check_motion=None, stats=None):
+                standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS, check_motion=None,
+                stats=None):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
     objects). ``margin`` is in grid pieces (about one validator step each)
     and ``standoff`` in validator steps (0: back off ``margin`` only, and a
     jump only when the state right past it is blocked); ``min_gain`` is a
-    share of the path's length (0: try every corner); ``safety`` the
+    share of the path's length (0: try every corner); ``long_tests`` the
+    number of step 3's tests (0: none); ``safety`` the
     refinement of an extra walk on accepted motions (1: none);
     ``check_motion(a, b)``, when given, must also accept every motion (a
     non-discrete motion validator). See the module docstring for the steps,
@@ -413,12 +271,12 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
         if not walker.valid(x):
             raise ValueError(f"state {i} of the input path is invalid")
     budget.enforced = True
-    _tally(stats, "input")
+    tally(stats, "input")
     input_length = _length(points, distance)
     # Step 1 runs over the input's states and, with `dense`, the grid states of its motions every
     # `dense` pieces; a jump between neighbours there is a piece of an input motion.
     n0 = [max(1, int(segment_count(points[s], points[s + 1]))) for s in range(n - 1)]
-    segs = [_Segment(points[s], points[s + 1], n0[s], 0, n0[s], "input") for s in range(n - 1)]
+    segs = [Segment(points[s], points[s + 1], n0[s], 0, n0[s], "input") for s in range(n - 1)]
     path = list(points)
     try:
         path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
@@ -426,9 +284,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                                      standoff=standoff)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
-        _tally(stats, "jumps")
+        tally(stats, "jumps")
         return points                            # the input, unchanged (nothing verified beyond its states)
-    _tally(stats, "jumps")
+    tally(stats, "jumps")
     base = list(path)
     if _length(base, distance) > input_length:   # cannot happen (jumps are straight); kept as a guard
         raise AssertionError("step 1 lengthened the path")
@@ -441,48 +299,16 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                                              safety, margin, adjacent_known=True, jump_bisections=jump_bisections,
                                              standoff=standoff)
                 current = _length(path, distance)
-                _tally(stats, "jumps")
-            for _ in range(max_sweeps):
-                stats.sweeps += 1
-                before = current
-                i = 1
-                while i < len(path) - 1:
-                    a, v, b = path[i - 1], path[i], path[i + 1]
-                    left, right = segs[i - 1], segs[i]
-                    if min_gain and distance(a, v) + distance(v, b) - distance(a, b) < min_gain * current:
-                        i += 1               # no cut here can gain what its tests would cost
-                        continue
-                    cut = _cut(a, v, b, left, right, walker, interpolate, distance, margin, bisections, safety,
-                               lambda m, i=i: _outer_probe(path, segs, i, m, interpolate), standoff=standoff)
-                    if cut is None:
-                        i += 1
-                        continue
-                    k, p, q = cut
-                    gain = distance(a, v) + distance(v, b) - distance(a, p) - distance(p, q) - distance(q, b)
-                    if gain <= 1e-12 * current:
-                        i += 1
-                        continue
-                    stats.cuts += 1
-                    n_pq = max(1, int(segment_count(p, q)))
-                    mid = _Segment(p, q, n_pq, 0, n_pq, 'merge' if k == min(left.i1 - left.i0, right.i1 - right.i0) else 'cut')
-                    new_states, new_segs = [], []
-                    if p is not a:
-                        new_states.append(p)
-                        new_segs.append(_Segment(left.x, left.y, left.n, left.i0, left.i1 - k, left.origin))
-                    new_segs.append(mid)
-                    if q is not b:
-                        new_states.append(q)
-                        new_segs.append(_Segment(right.x, right.y, right.n, right.i0 + k, right.i1, right.origin))
-                    path[i:i + 1] = new_states
-                    segs[i - 1:i + 1] = new_segs
-                    current -= gain
-                    i += max(1, len(new_states))
-                if before - current <= tolerance * before:
-                    break
-                _tally(stats, "cuts")
+                tally(stats, "jumps")
+            options = dict(margin=margin, bisections=bisections, safety=safety, standoff=standoff, min_gain=min_gain,
+                           max_sweeps=max_sweeps, tolerance=tolerance)
+            current = sweep_corners(path, segs, walker, interpolate, distance, segment_count, current, stats, **options)
+            if long_tests and long_shortcuts(path, segs, walker, distance, segment_count, long_tests):
+                current = sweep_corners(path, segs, walker, interpolate, distance, segment_count,
+                                        _length(path, distance), stats, **options)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
-    _tally(stats, "cuts")
+    tally(stats, "cuts")
     # Step 3: the final gate on the pieces (mostly cache hits; the budget no longer applies).
     budget.enforced = False
     for k in range(len(path) - 1):
@@ -490,9 +316,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
             x = path[k + 1]
             if not (walker.valid(x) and walker.motion(path[k], x)[0]):
                 stats.fallback = True
-                _tally(stats, "gate")
+                tally(stats, "gate")
                 return base
-    _tally(stats, "gate")
+    tally(stats, "gate")
     out = list(path)
     stats.segments = segs
     if _length(out, distance) > _length(base, distance):

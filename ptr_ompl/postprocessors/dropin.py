@@ -19,6 +19,7 @@ from ..algorithms.taut_dropin import (
     DEFAULT_BISECTIONS,
     DEFAULT_DENSE,
     DEFAULT_JUMP_BISECTIONS,
+    DEFAULT_LONG_TESTS,
     DEFAULT_MARGIN,
     DEFAULT_MAX_SWEEPS,
     DEFAULT_MIN_GAIN,
@@ -56,7 +57,7 @@ def _check_optional(value, name, *, integer=False, minimum=0.0):
 
 
 class TautDropIn(PathPostProcessor):
-    """Greedy galloping shortcuts, then corners cut, backed off from what blocked them, all through ``si.isValid``.
+    """Greedy galloping shortcuts, corner cuts backed off from what blocked them, long shortcuts: all through ``si.isValid``.
 
     See :mod:`ptr_ompl.algorithms.taut_dropin`. Every motion it accepts is tested on the
     same states as ``si.checkMotion`` with OMPL's discrete validator; with any
@@ -80,7 +81,9 @@ class TautDropIn(PathPostProcessor):
     Keywords: ``margin`` (grid pieces, default 1), ``standoff`` (validator
     steps, 0.5), ``safety`` (default 1: no finer walk), ``min_gain`` (share
     of the length a corner's merge must be able to gain to be tried,
-    0.0005), ``max_sweeps`` (3), ``bisections`` (5), ``jump_bisections`` (3),
+    0.0005), ``long_tests`` (motions between vertices tested for a shortcut
+    into another homotopy class, largest saving first: 128), ``max_sweeps``
+    (3), ``bisections`` (5), ``jump_bisections`` (3),
     ``dense`` (1), ``rounds`` (1), ``max_checks`` (validity calls) and
     ``max_time`` (seconds): when a budget runs out the search stops, the
     pieces not yet tested are tested, and the best valid path so far is
@@ -94,7 +97,7 @@ class TautDropIn(PathPostProcessor):
                  max_sweeps=DEFAULT_MAX_SWEEPS, bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None,
                  safety=None, rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE,
                  jump_bisections=DEFAULT_JUMP_BISECTIONS, standoff=DEFAULT_STANDOFF,
-                 min_gain=DEFAULT_MIN_GAIN):
+                 min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS):
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.clearance > 0.0:
             # on a polygon map the base class would accept it, but every test here is si.isValid's
@@ -112,6 +115,7 @@ class TautDropIn(PathPostProcessor):
         self.jump_bisections = _check_optional(jump_bisections, "jump_bisections", integer=True)
         self.standoff = _check_optional(standoff, "standoff")
         self.min_gain = _check_optional(min_gain, "min_gain")
+        self.long_tests = _check_optional(long_tests, "long_tests", integer=True)
         self.dropin_stats = DropInStats()
 
     def rewire(self, path):
@@ -150,7 +154,7 @@ class TautDropIn(PathPostProcessor):
                               tolerance=self.tolerance, max_sweeps=self.max_sweeps, bisections=self.bisections,
                               max_checks=self.max_checks, max_time=self.max_time, safety=self.safety, rounds=self.rounds,
                               dense=self.dense, jump_bisections=self.jump_bisections, standoff=self.standoff,
-                              min_gain=self.min_gain, stats=dstats,
+                              min_gain=self.min_gain, long_tests=self.long_tests, stats=dstats,
                               check_motion=si.checkMotion if custom else None)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
