@@ -84,7 +84,7 @@ __all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SW
 
 DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
 DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
-DEFAULT_MAX_SWEEPS = 3
+DEFAULT_MAX_SWEEPS = 5
 DEFAULT_BISECTIONS = 5
 DEFAULT_SAFETY = 1          # > 1: accepted motions also walked on this many times the validator's states
 KNOWN_SLACK = 4            # a backed-off jump takes a tested one up to 1/this of the jump further back

@@ -83,7 +83,7 @@ class TautDropIn(PathPostProcessor):
     of the length a corner's merge must be able to gain to be tried,
     0.0005), ``long_tests`` (motions between vertices tested for a shortcut
     into another homotopy class, largest saving first: 128), ``max_sweeps``
-    (3), ``bisections`` (5), ``jump_bisections`` (3),
+    (5), ``bisections`` (5), ``jump_bisections`` (3),
     ``dense`` (1), ``rounds`` (1), ``max_checks`` (validity calls) and
     ``max_time`` (seconds): when a budget runs out the search stops, the
     pieces not yet tested are tested, and the best valid path so far is
