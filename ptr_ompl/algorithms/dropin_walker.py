@@ -6,16 +6,20 @@ states ``interpolate(a, b, j / nd)`` in bisection order, stopping at the
 first invalid one), on the very same states, caching every answer by the
 state's ``key``; :class:`Budget` stops a search after ``max_checks``
 validity calls or ``max_time`` seconds (:class:`BudgetExhausted`);
-:class:`DropInStats` counts. Used by :mod:`ptr_ompl.algorithms.taut_dropin`.
+:class:`DropInStats` counts; :func:`standoff_backoff` (over :func:`line_distance`,
+from the metric alone) sizes the back-off of a motion limited by a blocked one.
+Used by :mod:`ptr_ompl.algorithms.taut_dropin`.
 Nothing here knows about OMPL.
 """
 
 from __future__ import annotations
 
+import math
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
-__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker"]
+__all__ = ["BudgetExhausted", "DropInStats", "Budget", "bisection_order", "DiscreteWalker", "Segment", "tally",
+           "line_distance", "standoff_backoff"]
 
 
 class BudgetExhausted(Exception):
@@ -24,9 +28,10 @@ class BudgetExhausted(Exception):
 
 @dataclass
 class DropInStats:
-    """What one call did: validity calls, motion tests (free / blocked), cache hits, sweeps."""
+    """What one call did: validity calls (``phase_calls``: per phase), motion tests (free / blocked), cache hits."""
 
     calls: int = 0
+    phase_calls: dict = field(default_factory=dict)    # "input", "jumps", "cuts", "gate" -> validity calls
     motions: int = 0
     blocked: int = 0
     cache_hits: int = 0
@@ -127,3 +132,56 @@ class DiscreteWalker:
             self.stats.blocked += 1
             return False, 0.5
         return True, None
+
+
+def line_distance(g, a, b, distance):
+    """The distance from ``g`` to the line through ``a`` and ``b``, from the metric alone (Heron's formula)."""
+    ab, ag, bg = distance(a, b), distance(a, g), distance(b, g)
+    if ab <= 0.0:
+        return ag
+    s = 0.5 * (ab + ag + bg)
+    return 2.0 * math.sqrt(max(0.0, s * (s - ab) * (s - ag) * (s - bg))) / ab
+
+
+def standoff_backoff(g, lines, need, margin):
+    """The smallest back-off ``m >= margin`` whose line ``lines(m)`` is ``need`` farther from ``g`` than ``lines(0)``.
+
+    ``lines(m)`` gives ``(distance of g to that line)`` or None past the
+    last possible back-off; returns ``margin`` when no back-off gets there
+    (the blocked state lies near a common end of the lines).
+    """
+    d0 = lines(0)
+    m = max(1, int(margin))
+    while True:
+        d = lines(m)
+        if d is None:
+            return int(margin)
+        if d - d0 >= need:
+            return m
+        m += 1
+
+
+def tally(stats, phase):
+    """Charge the validity calls made since the last tally to ``phase`` in ``stats.phase_calls``."""
+    spent = stats.calls - sum(stats.phase_calls.values())
+    stats.phase_calls[phase] = stats.phase_calls.get(phase, 0) + spent
+
+
+class Segment:
+    """A path segment lying on a tested motion ``x -> y`` (``n`` pieces): from grid index ``i0`` to ``i1``.
+
+    ``x``, ``y`` are the tested motion's end states; the segment's own end
+    states are its grid states ``interpolate(x, y, i / n)`` (the objects are
+    passed in, never recomputed). A piece of a tested motion cut at its grid
+    states is tested by OMPL's validator on (up to rounding) the same states
+    the motion's test used: its ``validSegmentCount`` is ``i1 - i0``.
+    """
+
+    __slots__ = ("x", "y", "n", "i0", "i1", "origin")
+
+    def __init__(self, x, y, n, i0, i1, origin="shortcut"):
+        self.x, self.y, self.n, self.i0, self.i1, self.origin = x, y, n, i0, i1, origin
+
+    @property
+    def whole(self):
+        return self.i0 == 0 and self.i1 == self.n

@@ -28,24 +28,40 @@ The algorithm (:func:`taut_dropin`):
 1. **Greedy galloping shortcuts** over the input's states and the grid
    states of its motions (every ``dense`` pieces). Every input state is
    tested first (one call each); input motions are tested only as far as the
-   output keeps them (lazy validation). From an anchor ``a`` the jumps to
-   ``a + 2, a + 4, a + 8, ...`` are tested until one is blocked, then
-   ``jump_bisections`` rounds of bisection; then *far probes* (``a + 2g, a +
-   4g, ...`` and the last state, farthest first: blocked ones cost a few
-   calls, a free one jumps to the other side of an obstacle). A jump limited
-   by a blocked one right past it is backed off ``margin`` states.
-2. **Corner cutting with a margin.** At every interior vertex ``v`` (legs
-   to ``a`` and ``b``) the corner is cut by the motion between the grid
-   states ``k`` pieces from ``v`` on both legs; the largest ``k`` first (it
-   merges ``v`` away; accepted only if the same cut continued ``margin``
-   pieces further out, into the neighbouring segments, is free too), else
-   ``k`` is bisected and the largest free ``k`` backed off by ``margin``
-   pieces. Only that short motion is tested, never the legs. ``max_sweeps``
-   sweeps at most, fewer when one gains less than ``tolerance``.
-3. **Safety test.** Every motion the path takes from steps 1-2 must also
-   pass a walk on ``safety`` times as many states (the validator's own
-   states among them); otherwise the jump or cut backs off further.
-4. **Final gate.** The pieces the path keeps are tested (cache hits, up to
+   output keeps them (lazy validation). From an anchor ``a`` the probes
+   ``a + 2, a + 4, a + 8, ...`` and the last state are tested farthest
+   first until one is free (a blocked probe costs a few calls, a free one its
+   length, so the search pays for one free motion, not for every doubling;
+   a free far probe jumps to the other side of an obstacle), then
+   ``jump_bisections`` rounds of bisection towards the blocked probe above.
+2. **Corner cutting.** At every interior vertex ``v`` (legs to ``a`` and
+   ``b``) the corner is cut by the motion between the grid states ``k``
+   pieces from ``v`` on both legs; the largest ``k`` first (it merges ``v``
+   away; accepted only if the same cut continued further out, into the
+   neighbouring segments, is free too), else ``k`` is bisected
+   (``bisections`` rounds). Only that short motion is tested, never the
+   legs. A corner whose merge would gain less than ``min_gain`` times the
+   path's length is left alone (its tests would cost more than it can
+   give). ``max_sweeps`` sweeps at most, fewer when one gains less than
+   ``tolerance``.
+3. **Long shortcuts.** The motions between two vertices of the path that
+   would save the most (at least 5% of the length) are tested, largest
+   saving first, ``long_tests`` at most (a blocked one costs a few calls):
+   a free one leaves the homotopy class that the input and the greedy jumps
+   stayed in (an RRT path around the far side of an obstacle); then step 2
+   again.
+4. **Standoff (the safety rule).** The checker's samples can miss the corner
+   of an obstacle that a tight motion clips between two of them; the 10x
+   finer re-check finds it. So every motion limited by a blocked one (a jump
+   short of a blocked probe, a cut short of a blocked cut, a merge whose
+   outer probe is blocked) backs off, at least ``margin`` grid pieces, until
+   its line lies ``standoff`` validator steps farther from the blocked state
+   than the tight line did (distances from the metric alone), and is tested
+   there. ``safety`` > 1 adds a walk on ``safety`` times as many states to
+   every accepted motion (off by default: on the generated mazes it cost
+   more calls than simplifyMax's total and still collided at 10x in every
+   result; the standoff did not).
+5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
    rounding); if one fails, the path of step 1 is returned.
 
 Budgets: ``max_checks`` (validity-checker calls) and ``max_time`` (seconds)
@@ -58,29 +74,34 @@ tested jump passes over is dropped and the result is valid.
 
 from __future__ import annotations
 
-from .dropin_walker import Budget, BudgetExhausted, DiscreteWalker, DropInStats
+from .dropin_corners import SAFETY_RETRIES, long_shortcuts, sweep_corners
+from .dropin_walker import (Budget, BudgetExhausted, DiscreteWalker, DropInStats, Segment, line_distance, standoff_backoff,
+                            tally)
 
 __all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SWEEPS", "DEFAULT_BISECTIONS",
-           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS"]
+           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS", "DEFAULT_STANDOFF",
+           "DEFAULT_MIN_GAIN", "DEFAULT_LONG_TESTS"]
 
 DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
 DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
-DEFAULT_MAX_SWEEPS = 3
-DEFAULT_BISECTIONS = 8
-DEFAULT_SAFETY = 3          # accepted motions are also tested on this many times the validator's states
-SAFETY_RETRIES = 3
-FAR_BISECTIONS = 6
+DEFAULT_MAX_SWEEPS = 5
+DEFAULT_BISECTIONS = 5
+DEFAULT_SAFETY = 1          # > 1: accepted motions also walked on this many times the validator's states
+KNOWN_SLACK = 4            # a backed-off jump takes a tested one up to 1/this of the jump further back
 DEFAULT_JUMP_BISECTIONS = 3      # rounds of step 1's bisection between the last free and first blocked jump
 DEFAULT_DENSE = 1            # step 1 also jumps between grid states of the input, every this many
 DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
+DEFAULT_LONG_TESTS = 128     # motions between vertices tested for a shortcut out of the homotopy class
+DEFAULT_MIN_GAIN = 5e-4      # share of the length: a corner whose merge would gain less is not cut
+DEFAULT_STANDOFF = 0.5       # validator steps a backed-off motion keeps farther from the blocked state than the tight one
 
 
 def _length(points, distance):
     return sum(distance(points[i], points[i + 1]) for i in range(len(points) - 1))
 
 
-def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, far=True, margin=0,
-                     jump_bisections=None):
+def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=False, margin=0,
+                     jump_bisections=None, standoff=0.0):
     """Step 1: galloping greedy jumps over the input states; ``checked`` collects tested (i, j) pairs.
 
     Returns the kept indices. Raises ValueError on a blocked input segment the
@@ -90,35 +111,35 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
     kept = [0]
     a = 0
     while a < n - 1:
-        blocked = set()
+        blocked = {}                     # index -> fraction of the blocked state along a -> index
+        free = set()
 
-        def free_to(j, a=a, blocked=blocked):
-            ok = walker.motion(points[a], points[j])[0]
-            if not ok:
-                blocked.add(j)
+        def free_to(j, a=a, blocked=blocked, free=free):
+            ok, t = walker.motion(points[a], points[j])
+            if ok:
+                free.add(j)
+            else:
+                blocked[j] = t
             return ok
 
-        best = None                      # farthest index known reachable from a
-        step = 2
-        lo_free = a + 1                  # not yet tested: a + 1 is reachable only if its segment is free
-        hi_blocked = None
-        j = a + step
-        while True:
-            j = min(j, n - 1)
-            if j <= a + 1:
-                break
+        # Probes a + 2, a + 4, a + 8, ... and the last state, farthest first: a blocked one costs a few
+        # calls, a free one its length, so the farthest free one is found paying for one free motion (and
+        # a free far probe jumps to the other side of an obstacle: a shorter homotopy class, often); then
+        # bisection towards the blocked probe above it.
+        probes, gap = [], 2
+        while a + gap < n - 1:
+            probes.append(a + gap)
+            gap *= 2
+        if a + 1 < n - 1:
+            probes.append(n - 1)
+        best, upper = None, None
+        for j in reversed(probes):
             if free_to(j):
                 best = j
-                lo_free = j
-                if j == n - 1:
-                    break
-                step *= 2
-                j = a + step
-            else:
-                hi_blocked = j
                 break
-        if best is not None and hi_blocked is not None:
-            lo, hi = lo_free, hi_blocked
+            upper = j
+        if best is not None and upper is not None:
+            lo, hi = best, upper
             rounds = 0
             while hi - lo > 1 and (jump_bisections is None or rounds < jump_bisections):
                 rounds += 1
@@ -127,38 +148,28 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
                     lo = best = mid
                 else:
                     hi = mid
-        if far and hi_blocked is not None:
-            # Far probes past the first blocked jump, farthest first: blocked ones cost a few calls, and a
-            # free one jumps to the other side of an obstacle (a shorter homotopy class, often).
-            probes, gap = [], 2 * (hi_blocked - a)
-            while a + gap < n - 1:
-                probes.append(a + gap)
-                gap *= 2
-            probes.append(n - 1)
-            upper = None
-            for j in reversed(probes):
-                if free_to(j):
-                    lo, hi = j, upper
-                    best = j
-                    if hi is not None:
-                        for _ in range(FAR_BISECTIONS):
-                            if hi - lo <= 1:
-                                break
-                            mid = (lo + hi) // 2
-                            if free_to(mid):
-                                lo = best = mid
-                            else:
-                                hi = mid
+        # A jump limited by a blocked one past it may graze what blocked that one: back off `margin`
+        # states, or (standoff) until the line keeps `standoff` steps farther from the nearest blocked
+        # state, and test it; with `safety` > 1 also the finer walk, backing off until one passes.
+        above = [j for j in blocked if best is not None and j > best]
+        if standoff:
+            near = [min(above)] if above else []
+        else:
+            near = [best + d for d in range(1, int(margin) + 1) if best + d in blocked] if best is not None else []
+        if margin and near and best > a + 1:
+            back = best - _jump_backoff(points, a, best, near[0], blocked[near[0]], walker, distance, margin,
+                                        standoff)
+            # a jump already tested free a little further back costs nothing; the corner cuts recover the length
+            known = [j for j in free if a + 1 < j <= back]
+            if known and back - max(known) <= max(1, (best - a) // KNOWN_SLACK):
+                back = max(known)
+            for _ in range(SAFETY_RETRIES):
+                if back <= a + 1 or free_to(back):
                     break
-                upper = j
-        # A jump limited by a blocked one just past it grazes what blocked that one: back off `margin`
-        # states (when that jump is free too), then pass the finer safety test, backing off until one does.
-        if margin and best is not None and best > a + 1 and any(best + d in blocked for d in range(1, margin + 1)):
-            back = best - margin
-            if back <= a + 1:
-                best = None
-            elif free_to(back):
-                best = back
+                back -= 1
+            else:
+                back = a + 1
+            best = back if back > a + 1 else None
         while best is not None and best > a + 1 and safety > 1 and not walker.motion(points[a], points[best],
                                                                                        refine=safety)[0]:
             best -= 1
@@ -180,124 +191,23 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
     return kept
 
 
-class _Segment:
-    """A path segment lying on a tested motion ``x -> y`` (``n`` pieces): from grid index ``i0`` to ``i1``.
+def _jump_backoff(points, a, best, jb, t, walker, distance, margin, standoff):
+    """How many states the jump ``a -> best`` backs off: enough to pass ``standoff`` steps farther from the state
+    that blocked ``a -> jb`` (at fraction ``t``) than ``a -> best`` does, at least ``margin``."""
+    if not standoff:
+        return int(margin)
+    x, y = points[a], points[jb]
+    g = y if t >= 1.0 else walker.interpolate(x, y, t)
+    step = distance(x, y) / max(1, int(walker.segment_count(x, y)))
 
-    ``x``, ``y`` are the tested motion's end states; the segment's own end
-    states are its grid states ``interpolate(x, y, i / n)`` (the objects are
-    passed in, never recomputed). A piece of a tested motion cut at its grid
-    states is tested by OMPL's validator on (up to rounding) the same states
-    the motion's test used: its ``validSegmentCount`` is ``i1 - i0``.
-    """
+    def lines(m):
+        return None if best - m <= a + 1 else line_distance(g, x, points[best - m], distance)
 
-    __slots__ = ("x", "y", "n", "i0", "i1", "origin")
-
-    def __init__(self, x, y, n, i0, i1, origin="shortcut"):
-        self.x, self.y, self.n, self.i0, self.i1, self.origin = x, y, n, i0, i1, origin
-
-    @property
-    def whole(self):
-        return self.i0 == 0 and self.i1 == self.n
-
-
-def _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety, outer):
-    """Step 2 at one vertex: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from ``v`` along its legs.
-
-    ``left`` carries ``a -> v`` and ``right`` ``v -> b``. The largest ``k``
-    (which merges ``v`` away) is tried first, then ``k`` is bisected; the
-    accepted ``k`` is backed off by ``margin`` grid steps when the cut was
-    limited by a blocked one, and re-tested.
-    """
-    kmax = min(left.i1 - left.i0, right.i1 - right.i0)
-    if kmax < 1:
-        return None
-
-    def points(k):
-        p = a if k == left.i1 - left.i0 else interpolate(left.x, left.y, (left.i1 - k) / left.n)
-        q = b if k == right.i1 - right.i0 else interpolate(right.x, right.y, (right.i0 + k) / right.n)
-        return p, q
-
-    def test(k):
-        p, q = points(k)
-        free = walker.valid(p) and walker.valid(q) and walker.motion(p, q)[0]
-        return p, q, free
-
-    p, q, free = test(kmax)
-    lo, hi = 0, kmax
-    found = None
-    if free:
-        # A merge has no blocked cut beyond it to back off from: probe the line `margin` grid
-        # steps further out (into the neighbouring segments) and merge only if it is free too.
-        probe = outer(int(margin)) if margin else None
-        if probe is None or (walker.valid(probe[0]) and walker.valid(probe[1])
-                             and walker.motion(probe[0], probe[1])[0]):
-            if safety == 1 or walker.motion(p, q, refine=safety)[0]:
-                return kmax, p, q
-        lo, hi, found = kmax, kmax + int(margin), (kmax, p, q)
-    rounds = 0
-    while hi - lo > 1 and rounds < bisections:
-        rounds += 1
-        mid = (lo + hi) // 2
-        p, q, free = test(mid)
-        if free:
-            lo, found = mid, (mid, p, q)
-        else:
-            hi = mid
-    if found is None:
-        return None
-    k = lo - int(margin)
-    for k in range(k, max(0, k - SAFETY_RETRIES), -1):
-        p, q = points(k)
-        if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
-            return k, p, q
-    return None
-
-
-def _outer_probe(path, segs, i, m, interpolate):
-    """The merge at ``path[i]`` continued ``m`` grid steps past ``path[i - 1]`` and ``path[i + 1]``.
-
-    On the shorter leg the end moves back along the segment before (after) it;
-    on the longer leg further along that leg. None when the merge ends at the
-    path's start or goal (there is nothing beyond it to probe).
-    """
-    left, right = segs[i - 1], segs[i]
-    kl, kr = left.i1 - left.i0, right.i1 - right.i0
-    k = min(kl, kr)
-
-    def beyond_left():
-        if kl > k:
-            j = left.i1 - k - m
-            if j >= left.i0:
-                return interpolate(left.x, left.y, j / left.n)
-            m2 = left.i0 - j
-        else:
-            m2 = m
-        if i - 2 < 0:
-            return None
-        s = segs[i - 2]
-        return interpolate(s.x, s.y, max(s.i0, s.i1 - m2) / s.n)
-
-    def beyond_right():
-        if kr > k:
-            j = right.i0 + k + m
-            if j <= right.i1:
-                return interpolate(right.x, right.y, j / right.n)
-            m2 = j - right.i1
-        else:
-            m2 = m
-        if i + 1 >= len(segs):
-            return None
-        s = segs[i + 1]
-        return interpolate(s.x, s.y, min(s.i1, s.i0 + m2) / s.n)
-
-    p, q = beyond_left(), beyond_right()
-    if p is None or q is None:
-        return None
-    return p, q
+    return standoff_backoff(g, lines, standoff * step, margin)
 
 
 def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety, margin, *,
-                    adjacent_known, jump_bisections=None):
+                    adjacent_known, jump_bisections=None, standoff=0.0):
     """Greedy galloping shortcuts over ``path``'s states and its segments' grid states every ``dense`` pieces.
 
     Returns the new ``(path, segs)``; a jump between neighbouring candidates
@@ -314,16 +224,16 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
     cand.append(path[-1])
     where.append((len(segs), None))
     kept = _greedy_shortcut(cand, walker, distance, set(), safety, adjacent_known=adjacent_known, margin=margin,
-                            jump_bisections=jump_bisections)
+                            jump_bisections=jump_bisections, standoff=standoff)
     new_path, new_segs = [cand[kept[0]]], []
     for u, w in zip(kept[:-1], kept[1:]):
         (k, j), (k2, j2) = where[u], where[w]
         if w == u + 1:                           # a piece of segment k
             seg = segs[k]
-            new_segs.append(_Segment(seg.x, seg.y, seg.n, j, j2 if k2 == k else seg.i1, seg.origin))
+            new_segs.append(Segment(seg.x, seg.y, seg.n, j, j2 if k2 == k else seg.i1, seg.origin))
         else:
             n_uw = max(1, int(segment_count(cand[u], cand[w])))
-            new_segs.append(_Segment(cand[u], cand[w], n_uw, 0, n_uw))
+            new_segs.append(Segment(cand[u], cand[w], n_uw, 0, n_uw))
         new_path.append(cand[w])
     return new_path, new_segs
 
@@ -332,12 +242,17 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                 margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS,
                 bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
                 rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
-                check_motion=None, stats=None):
+                standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS, check_motion=None,
+                stats=None):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
-    objects). ``margin`` is in grid pieces (about one validator step each);
-    ``safety`` the refinement of the extra walk on accepted motions (1: none);
+    objects). ``margin`` is in grid pieces (about one validator step each)
+    and ``standoff`` in validator steps (0: back off ``margin`` only, and a
+    jump only when the state right past it is blocked); ``min_gain`` is a
+    share of the path's length (0: try every corner); ``long_tests`` the
+    number of step 3's tests (0: none); ``safety`` the
+    refinement of an extra walk on accepted motions (1: none);
     ``check_motion(a, b)``, when given, must also accept every motion (a
     non-discrete motion validator). See the module docstring for the steps,
     budgets and what a colliding input gets (``ValueError``, or dropped).
@@ -356,18 +271,22 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
         if not walker.valid(x):
             raise ValueError(f"state {i} of the input path is invalid")
     budget.enforced = True
+    tally(stats, "input")
     input_length = _length(points, distance)
     # Step 1 runs over the input's states and, with `dense`, the grid states of its motions every
     # `dense` pieces; a jump between neighbours there is a piece of an input motion.
     n0 = [max(1, int(segment_count(points[s], points[s + 1]))) for s in range(n - 1)]
-    segs = [_Segment(points[s], points[s + 1], n0[s], 0, n0[s]) for s in range(n - 1)]
+    segs = [Segment(points[s], points[s + 1], n0[s], 0, n0[s], "input") for s in range(n - 1)]
     path = list(points)
     try:
         path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
-                                     margin, adjacent_known=False, jump_bisections=jump_bisections)
+                                     margin, adjacent_known=False, jump_bisections=jump_bisections,
+                                     standoff=standoff)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
+        tally(stats, "jumps")
         return points                            # the input, unchanged (nothing verified beyond its states)
+    tally(stats, "jumps")
     base = list(path)
     if _length(base, distance) > input_length:   # cannot happen (jumps are straight); kept as a guard
         raise AssertionError("step 1 lengthened the path")
@@ -377,44 +296,19 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
             if round_:
                 # shortcuts over the tightened path's states can leave its homotopy class for a shorter one
                 path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense,
-                                             safety, margin, adjacent_known=True, jump_bisections=jump_bisections)
+                                             safety, margin, adjacent_known=True, jump_bisections=jump_bisections,
+                                             standoff=standoff)
                 current = _length(path, distance)
-            for _ in range(max_sweeps):
-                stats.sweeps += 1
-                before = current
-                i = 1
-                while i < len(path) - 1:
-                    a, v, b = path[i - 1], path[i], path[i + 1]
-                    left, right = segs[i - 1], segs[i]
-                    cut = _cut(a, v, b, left, right, walker, interpolate, margin, bisections, safety,
-                               lambda m, i=i: _outer_probe(path, segs, i, m, interpolate))
-                    if cut is None:
-                        i += 1
-                        continue
-                    k, p, q = cut
-                    gain = distance(a, v) + distance(v, b) - distance(a, p) - distance(p, q) - distance(q, b)
-                    if gain <= 1e-12 * current:
-                        i += 1
-                        continue
-                    stats.cuts += 1
-                    n_pq = max(1, int(segment_count(p, q)))
-                    mid = _Segment(p, q, n_pq, 0, n_pq, 'merge' if k == min(left.i1 - left.i0, right.i1 - right.i0) else 'cut')
-                    new_states, new_segs = [], []
-                    if p is not a:
-                        new_states.append(p)
-                        new_segs.append(_Segment(left.x, left.y, left.n, left.i0, left.i1 - k, left.origin))
-                    new_segs.append(mid)
-                    if q is not b:
-                        new_states.append(q)
-                        new_segs.append(_Segment(right.x, right.y, right.n, right.i0 + k, right.i1, right.origin))
-                    path[i:i + 1] = new_states
-                    segs[i - 1:i + 1] = new_segs
-                    current -= gain
-                    i += max(1, len(new_states))
-                if before - current <= tolerance * before:
-                    break
+                tally(stats, "jumps")
+            options = dict(margin=margin, bisections=bisections, safety=safety, standoff=standoff, min_gain=min_gain,
+                           max_sweeps=max_sweeps, tolerance=tolerance)
+            current = sweep_corners(path, segs, walker, interpolate, distance, segment_count, current, stats, **options)
+            if long_tests and long_shortcuts(path, segs, walker, distance, segment_count, long_tests):
+                current = sweep_corners(path, segs, walker, interpolate, distance, segment_count,
+                                        _length(path, distance), stats, **options)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
+    tally(stats, "cuts")
     # Step 3: the final gate on the pieces (mostly cache hits; the budget no longer applies).
     budget.enforced = False
     for k in range(len(path) - 1):
@@ -422,7 +316,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
             x = path[k + 1]
             if not (walker.valid(x) and walker.motion(path[k], x)[0]):
                 stats.fallback = True
+                tally(stats, "gate")
                 return base
+    tally(stats, "gate")
     out = list(path)
     stats.segments = segs
     if _length(out, distance) > _length(base, distance):
