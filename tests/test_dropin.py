@@ -135,6 +135,37 @@ def _lin(a, b, t):
     return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
 
 
+def test_a_valid_input_is_not_refused_when_a_piece_of_it_walks_other_states():
+    # The input's motions are valid on their own grid states, but any other motion is walked on states of
+    # its own (here: off the integers) and the 'wires' between the input's grid states block it. Step 1
+    # lands mid-segment (the disc stops the jump from P0 beyond (4, 0)), where neither a jump nor the
+    # piece to the next grid state passes: it used to raise 'segment 12 -> 13 of the input is blocked'
+    # (found on an R^3 RRT path, hypothesis seed 1779 of test_r3_slab_with_hole, where a piece's
+    # validSegmentCount rounded up past the motion's own spacing).
+    p0, p1, p2 = (0.0, 10.0), (0.0, 0.0), (10.0, 0.0)
+    inputs = {frozenset((p0, p1)), frozenset((p1, p2))}
+
+    def free(p):
+        if p[1] == 0.0 and 0.0 < p[0] < 10.0 and p[0] != round(p[0]):
+            return False
+        return math.dist(p, (6.0, 3.0)) > 2.5
+
+    def count(a, b):
+        d = math.dist(a, b)
+        return math.ceil(d) if frozenset((a, b)) in inputs else 2 * math.ceil(d) + 1
+
+    pts = [p0, p1, p2]
+    for a, b in zip(pts[:-1], pts[1:]):                     # the input is valid under this checker
+        assert all(free(_lin(a, b, j / count(a, b))) for j in range(count(a, b) + 1))
+    out = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s)
+    for a, b in zip(out[:-1], out[1:]):
+        assert all(free(_lin(a, b, j / count(a, b))) for j in range(count(a, b) + 1))
+    assert out[0] is p0 and out[-1] is p2
+    with pytest.raises(ValueError, match="of the input is blocked"):      # a truly colliding one still raises
+        taut_dropin(pts, lambda p: not 4.0 < p[0] < 6.0, _lin, math.dist,
+                    lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1)), key=lambda s: s)
+
+
 def test_farthest_first_probe_pays_for_one_free_motion():
     # open space: the goal is the first probe tested from the start, so the jump costs the input
     # states plus the one motion start -> goal (an ascending gallop also paid for 2, 4, 8 states ahead)

@@ -69,7 +69,10 @@ stop the search (in step 1: the input is returned unchanged; later: the
 path so far); the final gate still runs, so the result is always valid.
 Colliding input: an invalid input state raises ``ValueError``; a blocked
 input motion that no jump passes over raises ``ValueError``; one that a
-tested jump passes over is dropped and the result is valid.
+tested jump passes over is dropped and the result is valid. A valid input is
+never refused: where a piece between two grid states of an input motion fails
+on states of its own (its walk need not hit the motion's states), step 1 runs
+again over the input's vertices only.
 """
 
 from __future__ import annotations
@@ -94,6 +97,10 @@ DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
 DEFAULT_LONG_TESTS = 128     # motions between vertices tested for a shortcut out of the homotopy class
 DEFAULT_MIN_GAIN = 5e-4      # share of the length: a corner whose merge would gain less is not cut
 DEFAULT_STANDOFF = 0.5       # validator steps a backed-off motion keeps farther from the blocked state than the tight one
+
+
+class _BlockedInput(ValueError):
+    """Step 1 found a piece of the input it could neither pass over nor walk."""
 
 
 def _length(points, distance):
@@ -183,7 +190,7 @@ def _greedy_shortcut(points, walker, distance, checked, safety, adjacent_known=F
                 continue
             free, _ = walker.motion(points[a], points[a + 1])
             if not free:
-                raise ValueError(f"segment {a} -> {a + 1} of the input is blocked and no jump passes over it")
+                raise _BlockedInput(f"segment {a} -> {a + 1} of the input is blocked and no jump passes over it")
             best = a + 1
         checked.add((a, best))
         kept.append(best)
@@ -279,9 +286,19 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     segs = [Segment(points[s], points[s + 1], n0[s], 0, n0[s], "input") for s in range(n - 1)]
     path = list(points)
     try:
-        path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
-                                     margin, adjacent_known=False, jump_bisections=jump_bisections,
-                                     standoff=standoff)
+        try:
+            path, segs = _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety,
+                                         margin, adjacent_known=False, jump_bisections=jump_bisections,
+                                         standoff=standoff)
+        except _BlockedInput:
+            if not dense:
+                raise
+            # A piece between grid states of an input motion is walked on states of its own, which can
+            # fall where the motion's own states did not (a valid input is not refused for that): step 1
+            # again over the input's vertices only, where a piece is a whole input motion.
+            path, segs = _shortcut_round(list(points), segs, walker, distance, interpolate, segment_count, 0, safety,
+                                         margin, adjacent_known=False, jump_bisections=jump_bisections,
+                                         standoff=standoff)
     except BudgetExhausted as stop:
         stats.stopped = str(stop)
         tally(stats, "jumps")
