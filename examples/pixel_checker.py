@@ -28,7 +28,8 @@ from ompl import util as ou
 
 import ptr_ompl  # ptr_ompl (1 of 2)
 
-MAZE = Path(ptr_ompl.__file__).resolve().parent.parent / "maps" / "images" / "maze.pgm"
+# The bundled maze (the default image; a user's script would name its own file).
+MAZE = ptr_ompl.maps.loading.bundled_dir() / "images" / "maze.pgm"
 # Corner cells of the bundled maze, in pixels (the maze's 6-px corridors start at pixel 2).
 MAZE_START = (5.0, 5.0)
 MAZE_GOAL = (93.0, 93.0)
