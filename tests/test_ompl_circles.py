@@ -117,7 +117,9 @@ def test_ptr_on_rrt_paths_for_the_100_queries():
         goal[0], goal[1] = goal_xy
         ss.setStartAndGoalStates(start, goal)
         ss.setPlanner(og.RRT(si))
-        ss.solve(1.0)
+        # RRT stops at its first solution; the limit only bounds a hard query. 1 s was machine-dependent:
+        # on a loaded 2-core machine 90 of 100 queries were solved in time (95 asserted below).
+        ss.solve(5.0)
         if not ss.haveExactSolutionPath():
             continue
         solved += 1
