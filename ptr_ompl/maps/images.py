@@ -48,6 +48,7 @@ from pathlib import Path
 import numpy as np
 
 from ..errors import MapError
+from .map_file import check_fields, check_format_version
 from .polygon_map import PolygonMap
 from .raster import RasterGrid, occupancy_to_polygons, world_to_pixel
 
@@ -202,10 +203,7 @@ def read_ros_yaml(path):
         raise MapError(f"{path}: not a valid map YAML ({exc})") from None
     if not isinstance(data, dict):
         raise MapError(f"{path}: a ROS map YAML must be a mapping of fields, not {type(data).__name__}")
-    missing = [f for f in ("image", "resolution") if f not in data]
-    if missing:
-        raise MapError(f"{path}: missing field(s) {', '.join(map(repr, missing))}; a ROS map YAML needs "
-                       "image and resolution")
+    check_fields(data, path, ("image", "resolution"), needs="a ROS map YAML needs image and resolution")
     image = data["image"]
     if not isinstance(image, str) or not image:
         raise MapError(f"{path}: image {_show(image)} must be a file name")
@@ -324,18 +322,10 @@ def load_image_source(data, path):
     (world coordinates) and the optional ``"step"`` and ``"unknown_free"`` are
     passed to :func:`load_image_map`. See ``docs/maps.md``.
     """
-    from .map_file import check_format_version
-
     path = Path(path)
     where = path.name
-    missing = [f for f in IMAGE_SOURCE_REQUIRED if f not in data]
-    if missing:
-        raise MapError(f"{where}: missing field(s) {', '.join(map(repr, missing))}; an image source needs "
-                       f"{', '.join(IMAGE_SOURCE_REQUIRED)}")
-    extra = sorted(set(data) - set(IMAGE_SOURCE_REQUIRED) - set(IMAGE_SOURCE_OPTIONAL))
-    if extra:
-        raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))} for an image source; allowed: "
-                       f"{', '.join(IMAGE_SOURCE_REQUIRED + IMAGE_SOURCE_OPTIONAL)}")
+    check_fields(data, where, IMAGE_SOURCE_REQUIRED, IMAGE_SOURCE_OPTIONAL,
+                 needs=f"an image source needs {', '.join(IMAGE_SOURCE_REQUIRED)}", kind=" for an image source")
     check_format_version(data, where, show=_show)
     image = data["image"]
     if not isinstance(image, str) or not image or Path(image).is_absolute():

@@ -15,7 +15,7 @@ from pathlib import Path
 from ..errors import MapError
 
 __all__ = ["FORMAT_NAME", "FORMAT_VERSION", "REQUIRED_FIELDS", "OPTIONAL_FIELDS", "read_map_json",
-           "check_format_version", "check_map_fields", "format_map_json"]
+           "check_fields", "check_format_version", "check_map_fields", "format_map_json"]
 
 FORMAT_NAME = "ptr-ompl-map"
 FORMAT_VERSION = 1
@@ -76,18 +76,35 @@ def check_format_version(data, where, *, show=repr):
                        f"{FORMAT_VERSION}")
 
 
+def check_fields(data, where, required, optional=None, *, needs=None, kind=""):
+    """Raise a MapError naming the fields of ``required`` missing from the dict ``data``, then, unless
+    ``optional`` is None, the fields in neither tuple.
+
+    The map files, their image sources and ROS map YAMLs share it. ``needs``
+    ends the missing-field message (default ``"required: <the fields>"``);
+    ``kind`` (such as ``" for an image source"``) follows the unknown ones.
+
+    >>> check_fields({"a": 1, "c": 2}, "f.json", ("a",), ("b",))
+    Traceback (most recent call last):
+    ...
+    ptr_ompl.errors.MapError: f.json: unknown field(s) 'c'; allowed: a, b
+    """
+    missing = [f for f in required if f not in data]
+    if missing:
+        raise MapError(f"{where}: missing field(s) {', '.join(map(repr, missing))}; "
+                       f"{needs or 'required: ' + ', '.join(required)}")
+    if optional is not None:
+        extra = sorted(set(data) - set(required) - set(optional))
+        if extra:
+            raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))}{kind}; "
+                           f"allowed: {', '.join(required + optional)}")
+
+
 def check_map_fields(data, where):
     """Raise a MapError unless ``data`` is a dict with the format's fields, name and version."""
     if not isinstance(data, dict):
         raise MapError(f"{where}: the top level must be a JSON object, not {type(data).__name__}")
-    missing = [f for f in REQUIRED_FIELDS if f not in data]
-    if missing:
-        raise MapError(f"{where}: missing field(s) {', '.join(map(repr, missing))}; "
-                       f"required: {', '.join(REQUIRED_FIELDS)}")
-    extra = sorted(set(data) - set(REQUIRED_FIELDS) - set(OPTIONAL_FIELDS))
-    if extra:
-        raise MapError(f"{where}: unknown field(s) {', '.join(map(repr, extra))}; "
-                       f"allowed: {', '.join(REQUIRED_FIELDS + OPTIONAL_FIELDS)}")
+    check_fields(data, where, REQUIRED_FIELDS, OPTIONAL_FIELDS)
     check_format_version(data, where, show=repr)
     if not isinstance(data["obstacles"], list):
         raise MapError(f"{where}: obstacles {data['obstacles']!r} must be a list of polygons")
