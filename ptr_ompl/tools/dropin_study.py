@@ -30,7 +30,7 @@ from ompl import util as ou
 
 from ..adapters import path_from_array, path_to_array, seed_ompl
 from ..maps import bundled_map_names, load_map
-from .worlds import plan_exact_path
+from .worlds import discrete_space_information, plan_exact_path
 
 __all__ = ["counted_space_information", "run_study", "run_mazes", "format_table", "format_phases", "main", "METHODS"]
 
@@ -54,12 +54,8 @@ def counted_space_information(world, resolution=DEFAULT_RESOLUTION):
 
     Returns ``(si, counter)``; ``counter.calls`` counts validity-checker calls.
     """
-    si = ob.SpaceInformation(world.simple_setup().getStateSpace())
     counter = _Counter(world)
-    si.setStateValidityChecker(counter)
-    si.setStateValidityCheckingResolution(resolution)
-    si.setup()
-    return si, counter
+    return discrete_space_information(world, resolution, counter), counter
 
 
 def _run_method(si, path, method):

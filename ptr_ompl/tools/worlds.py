@@ -99,11 +99,14 @@ def plan_exact_path(world, *, time_limit=DEFAULT_PLAN_TIME):
     return path_to_array(ss.getSolutionPath())
 
 
-def discrete_space_information(world, resolution):
-    """R^2 over ``world`` with a Python validity callback and OMPL's default discrete motion validator."""
+def discrete_space_information(world, resolution, checker=None):
+    """R^2 over ``world`` with a Python validity callback and OMPL's default discrete motion validator.
+
+    ``checker(state)`` is the callback (default: ``world.is_free`` on the state's coordinates).
+    """
     # the exact set-up's space, in a SpaceInformation of its own: that one gets OMPL's default validator
     si = ob.SpaceInformation(world.simple_setup().getStateSpace())
-    si.setStateValidityChecker(lambda state: world.is_free((state[0], state[1])))
+    si.setStateValidityChecker(checker if checker is not None else lambda state: world.is_free((state[0], state[1])))
     si.setStateValidityCheckingResolution(resolution)
     si.setup()
     return si
