@@ -22,7 +22,7 @@ from ptr_ompl.algorithms.taut_dropin import taut_dropin
 from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
 from ptr_ompl.tools.dropin_study import make_maze
 from ptr_ompl.tools.worlds import discrete_space_information
-from worlds import path_valid
+from worlds import bounded_si, path_valid
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
@@ -81,8 +81,12 @@ def exact_si(world):
 CHECKERS = {"exact": exact_si, "discrete": lambda world: discrete_space_information(world, 0.01)}
 
 
-def check_result(si, before, path, processor):
-    """The properties: valid under si's own checker, not longer, start and goal kept exactly."""
+def check_result(si, path, processor=None):
+    """``processor`` (default ``TautDropIn(si)``) on ``path`` in place, then the properties: valid under
+    si's own checker, not longer, start and goal kept exactly."""
+    before = og.PathGeometric(path)
+    processor = TautDropIn(si) if processor is None else processor
+    processor.rewire(path)
     xy0 = path_to_array(before)
     xy1 = path_to_array(path)
     assert path_valid(si, path)
@@ -280,10 +284,7 @@ def test_door_worlds(checker, world, seed):
     path = plan(exact_si(world), world.start, world.goal, seed)      # planned exactly: valid for both
     assume(path is not None and path.getStateCount() >= 3)
     path = path_from_array(si, path_to_array(path))
-    before = og.PathGeometric(path)
-    processor = TautDropIn(si)
-    processor.rewire(path)
-    check_result(si, before, path, processor)
+    check_result(si, path)
     assert world.path_free(path_to_array(path)) or checker == "discrete"
 
 
@@ -299,13 +300,11 @@ def test_budgets_stop_early_and_stay_valid(budget):
     path = plan(exact_si(world), world.start, world.goal, 7)
     assert path is not None
     path = path_from_array(si, path_to_array(path))
-    before = og.PathGeometric(path)
     full = og.PathGeometric(path)
     unlimited = TautDropIn(si)
     unlimited.rewire(full)
     processor = TautDropIn(si, **budget)
-    processor.rewire(path)
-    check_result(si, before, path, processor)
+    check_result(si, path, processor)
     assert processor.dropin_stats.stopped in ("max_checks", "max_time")
     assert processor.dropin_stats.calls <= unlimited.dropin_stats.calls
 
@@ -364,10 +363,7 @@ def test_raster_mazes(seed):
     goal = (free.shape[1] - c, free.shape[0] - c)
     path = plan(si, (c, c), goal, seed + 1, time_limit=1.0)
     assume(path is not None and path.getStateCount() >= 3)
-    before = og.PathGeometric(path)
-    processor = TautDropIn(si)
-    processor.rewire(path)
-    check_result(si, before, path, processor)
+    check_result(si, path)
 
 
 def test_generated_mazes_against_simplify_max():
@@ -409,16 +405,8 @@ def footprint_free(x, y, yaw, half_l=0.6, half_w=0.15):
 
 
 def se2_si():
-    space = ob.SE2StateSpace()
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0.0)
-    bounds.setHigh(10.0)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(lambda s: footprint_free(s.getX(), s.getY(), s.getYaw()))
-    si.setStateValidityCheckingResolution(0.005)
-    si.setup()
-    return si
+    return bounded_si(ob.SE2StateSpace(), 2, 10.0, lambda s: footprint_free(s.getX(), s.getY(), s.getYaw()),
+                      resolution=0.005)
 
 
 @settings(max_examples=5, deadline=None)
@@ -450,13 +438,9 @@ def test_se2_box_footprint(seed):
 
 
 def r3_si():
-    space = ob.RealVectorStateSpace(3)
-    space.setBounds(0.0, 1.0)
-    si = ob.SpaceInformation(space)
     # a slab at z in [0.45, 0.55] with a square hole
-    si.setStateValidityChecker(lambda s: not (0.45 <= s[2] <= 0.55 and not (0.6 <= s[0] <= 0.8 and 0.6 <= s[1] <= 0.8)))
-    si.setup()
-    return si
+    return bounded_si(ob.RealVectorStateSpace(3), 3, 1.0,
+                      lambda s: not (0.45 <= s[2] <= 0.55 and not (0.6 <= s[0] <= 0.8 and 0.6 <= s[1] <= 0.8)))
 
 
 @settings(max_examples=5, deadline=None)
@@ -465,10 +449,7 @@ def test_r3_slab_with_hole(seed):
     si = r3_si()
     path = plan(si, (0.1, 0.1, 0.1), (0.2, 0.1, 0.9), seed, time_limit=1.0)
     assume(path is not None and path.getStateCount() >= 3)
-    before = og.PathGeometric(path)
-    processor = TautDropIn(si)
-    processor.rewire(path)
-    check_result(si, before, path, processor)
+    check_result(si, path)
 
 
 # -- PTR's lazy input validation (generic route) ------------------------------------------------------------------

@@ -60,6 +60,7 @@ from ptr_ompl import (MapError, ParameterError, PathError, PolygonMap, PostTrian
                       StateSpaceError, load_map)
 from ptr_ompl.adapters import path_from_array, path_to_array
 from fuzz.fuzz_postprocessors import is_subsequence
+from worlds import bounded_si
 
 ou.setLogLevel(ou.LogLevel.LOG_ERROR)
 
@@ -767,16 +768,7 @@ def square_world():
 
 
 def _space_information(space_factory, dim, *, setup=True):
-    space = space_factory()
-    bounds = ob.RealVectorBounds(dim)
-    bounds.setLow(0.0)
-    bounds.setHigh(100.0)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(lambda state: True)
-    if setup:
-        si.setup()
-    return si
+    return bounded_si(space_factory(), dim, 100.0, setup=setup)
 
 
 def se2_path(_si):

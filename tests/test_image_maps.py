@@ -120,20 +120,15 @@ def test_rrt_on_an_image_map_and_every_post_processor_stays_exactly_valid(tmp_pa
     from ompl import geometric as og
     from ompl import util as ou
 
-    from ptr_ompl import POST_PROCESSORS, homotopic_shortest_path, path_to_array, seed_ompl, shortest_path
+    from ptr_ompl import POST_PROCESSORS, homotopic_shortest_path, path_to_array, shortest_path
+    from worlds import rrt_path
 
     grid = maze_grid(6, corridor=4, wall=2)
     grid[9:11, 9:11] = [[True, False], [False, True]]                # a pinch inside a corridor region
     world = load_map(_save(tmp_path / "maze.png", grid), start=(3.0, 3.0), goal=(34.0, 34.0), step=4.0)
     assert world.pinches
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
-    seed_ompl(1)
-    ss = world.simple_setup()
-    planner = og.RRT(ss.getSpaceInformation())
-    planner.setRange(world.step)
-    ss.setPlanner(planner)
-    ss.solve(5.0)
-    assert ss.haveExactSolutionPath()
+    ss = rrt_path(world, 1)
     raw = path_to_array(ss.getSolutionPath())
     assert world.path_free(raw)
     best = shortest_path(world)

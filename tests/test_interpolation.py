@@ -31,7 +31,7 @@ from ptr_ompl.algorithms.vertex_pulling import DEFAULT_TOLERANCE, pull_vertices
 from ptr_ompl.postprocessors.interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
 from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
 from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring
-from worlds import polyline_length, worlds_with_paths
+from worlds import bounded_si, polyline_length, rrt_path, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
@@ -379,17 +379,6 @@ def test_generated_worlds_leave_every_method_more_than_two_points():
 # -- OMPL ----------------------------------------------------------------------------------------
 
 
-def rrt_path(world, seed):
-    seed_ompl(seed)
-    ss = world.simple_setup()
-    planner = og.RRT(ss.getSpaceInformation())
-    planner.setRange(world.step)
-    ss.setPlanner(planner)
-    ss.solve(5.0)
-    assert ss.haveExactSolutionPath()
-    return ss
-
-
 MAZE = PolygonMap(200, 200, [rect(40, 0, 50, 160), rect(90, 40, 100, 200), rect(140, 0, 150, 160)],
                   (10, 10), (190, 190), step=15, name="maze")
 
@@ -492,16 +481,7 @@ def ball_free(state):
 
 
 def r3_setup():
-    space = ob.RealVectorStateSpace(3)
-    bounds = ob.RealVectorBounds(3)
-    bounds.setLow(0.0)
-    bounds.setHigh(10.0)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(ball_free)
-    si.setStateValidityCheckingResolution(0.005)
-    si.setup()
-    return si
+    return bounded_si(ob.RealVectorStateSpace(3), 3, 10.0, ball_free, resolution=0.005)
 
 
 def states_of(si, rows):
@@ -554,15 +534,8 @@ def test_dense_jumps_through_si():
 
 
 def test_se2_space_through_si():
-    space = ob.SE2StateSpace()
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0.0)
-    bounds.setHigh(10.0)
-    space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(lambda s: not (4.0 < s.getX() < 6.0 and s.getY() < 7.0))
-    si.setStateValidityCheckingResolution(0.002)
-    si.setup()
+    si = bounded_si(ob.SE2StateSpace(), 2, 10.0, lambda s: not (4.0 < s.getX() < 6.0 and s.getY() < 7.0),
+                    resolution=0.002)
     path = og.PathGeometric(si)
     for x, y, yaw in [(1.0, 1.0, 0.0), (2.0, 8.0, 0.5), (5.0, 9.5, 1.0), (8.0, 8.0, 1.5), (9.0, 1.0, 2.0)]:
         state = si.allocState()

@@ -12,7 +12,7 @@ from ompl import util as ou
 import ptr_ompl
 from ptr_ompl import PathError, PolygonMap, PostTriangularRewiring, StateSpaceError, post_triangular_rewiring
 from ptr_ompl.adapters import path_from_array, path_to_array
-from worlds import polyline_length, worlds_with_paths
+from worlds import bounded_si, polyline_length, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
 
@@ -75,14 +75,7 @@ def test_nan_state_is_refused():
 
 def test_path_from_another_space_is_refused():
     si = square_world().simple_setup().getSpaceInformation()
-    se2 = ob.SE2StateSpace()
-    bounds = ob.RealVectorBounds(2)
-    bounds.setLow(0)
-    bounds.setHigh(100)
-    se2.setBounds(bounds)
-    other = ob.SpaceInformation(se2)
-    other.setStateValidityChecker(lambda s: True)
-    other.setup()
+    other = bounded_si(ob.SE2StateSpace(), 2, 100.0)
     path = og.PathGeometric(other)
     state = other.allocState()
     for x in (10, 20, 30):

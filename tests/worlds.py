@@ -337,3 +337,37 @@ def path_valid(si, path):
     ok = all(si.isValid(s) for s in states) and all(si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
     del states
     return ok
+
+
+def bounded_si(space, dim, high, checker=lambda state: True, *, resolution=None, setup=True):
+    """A SpaceInformation over ``space`` with its first ``dim`` coordinates in [0, high] and ``checker``
+    behind OMPL's default discrete motion validator (at ``resolution``, when given)."""
+    from ompl import base as ob
+
+    bounds = ob.RealVectorBounds(dim)
+    bounds.setLow(0.0)
+    bounds.setHigh(float(high))
+    space.setBounds(bounds)
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(checker)
+    if resolution is not None:
+        si.setStateValidityCheckingResolution(resolution)
+    if setup:
+        si.setup()
+    return si
+
+
+def rrt_path(world, seed, time_limit=5.0):
+    """``world``'s SimpleSetup after RRT (range ``world.step``, OMPL seeded with ``seed``) found an exact path."""
+    from ompl import geometric as og
+
+    from ptr_ompl import seed_ompl
+
+    seed_ompl(seed)
+    ss = world.simple_setup()
+    planner = og.RRT(ss.getSpaceInformation())
+    planner.setRange(world.step)
+    ss.setPlanner(planner)
+    ss.solve(time_limit)
+    assert ss.haveExactSolutionPath()
+    return ss
