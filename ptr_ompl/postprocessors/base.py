@@ -77,10 +77,8 @@ def _check_input(ctx, path, xy, stats):
             raise PathError(f"segment {i} of the input path, {tuple(xy[i].tolist())} -> {tuple(xy[i + 1].tolist())}, "
                             "collides; post-processors only shorten valid paths (it would hide the collision)")
         return
+    _check_input_states(ctx, path)
     states = path.getStates()
-    for i, state in enumerate(states):
-        if not ctx.si.isValid(state):
-            raise PathError(f"state {i} of the input path is invalid; post-processors only shorten valid paths")
     for i in range(n - 1):
         stats.input_checks += 1
         if not ctx.si.checkMotion(states[i], states[i + 1]):
