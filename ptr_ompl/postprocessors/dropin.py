@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from ompl import base as ob
 
-from ..adapters import check_path_states
+from ..adapters import check_path_states, state_key
 from ..algorithms import RewireStats
 from ..algorithms.dropin_walker import DropInStats
 from ..algorithms.options import check_budgets
@@ -33,18 +33,7 @@ from ..algorithms.taut_dropin import (
 from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
-__all__ = ["TautDropIn", "state_key"]
-
-
-def state_key(si):
-    """A function giving a hashable tuple of a state's coordinates (RealVector, SE(2)), or None."""
-    space = si.getStateSpace()
-    if isinstance(space, ob.RealVectorStateSpace):
-        dim = space.getDimension()
-        return lambda s: tuple(round(s[k], 9) for k in range(dim))
-    if isinstance(space, ob.SE2StateSpace):
-        return lambda s: (round(s.getX(), 9), round(s.getY(), 9), round(s.getYaw(), 9))
-    return None
+__all__ = ["TautDropIn"]
 
 
 def _check_optional(value, name, *, integer=False, minimum=0.0):

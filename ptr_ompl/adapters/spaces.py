@@ -1,0 +1,198 @@
+"""What a state space offers, read once: its promises (symmetry, metric) and how to read and write its states.
+
+OMPL says what each space offers (``hasSymmetricDistance()``,
+``hasSymmetricInterpolate()``, ``isMetricSpace()``): all three are False for
+``DubinsStateSpace``, whose motion ``a -> b`` is another curve than ``b -> a``
+and whose distance breaks the triangle inequality; True for R^n, SO(2), SE(2),
+SE(3), Reeds-Shepp and compounds of them. :func:`space_traits` reads them
+once per post-processor, so the algorithms get plain flags and no rule that
+depends on the space is spread through them.
+
+A state's values are read and written directly (``state[i]``, ``getX()`` /
+``getYaw()``, ``state.value``, ``rotation().x``, a compound state's
+subspaces): ``space.copyToReals`` cannot return its values from Python and
+``copyFromReals`` crashes the interpreter (``OMPL-NOTES.md``).
+
+>>> from ompl import base as ob
+>>> traits = space_traits(ob.SpaceInformation(ob.DubinsStateSpace(1.0)))
+>>> traits.symmetric_distance, traits.symmetric_interpolate, traits.metric
+(False, False, False)
+>>> traits.values is not None
+True
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass
+
+from ompl import base as ob
+
+from ..errors import StateSpaceError
+
+__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require"]
+
+StateReader = Callable[[ob.State], tuple]
+StateWriter = Callable[[ob.State, Sequence[float]], None]
+
+
+@dataclass(frozen=True)
+class SpaceTraits:
+    """What one ``si``'s state space promises, and how to read its states.
+
+    ``values(state)`` gives a state's values as a tuple of floats (None for a
+    space with a part this module cannot read: a discrete or time space, a
+    user's own); ``dimension`` is how many values it gives.
+    """
+
+    name: str
+    symmetric_distance: bool
+    symmetric_interpolate: bool
+    metric: bool
+    values: StateReader | None
+    dimension: int
+
+    @property
+    def symmetric(self) -> bool:
+        """Distance and interpolation both the same either way: a motion ``b -> a`` is ``a -> b`` backwards."""
+        return self.symmetric_distance and self.symmetric_interpolate
+
+
+def _leaf_reader(space: ob.StateSpace) -> tuple[StateReader, int] | None:
+    if isinstance(space, ob.SE2StateSpace):        # Dubins and Reeds-Shepp spaces are SE(2) spaces
+        return (lambda s: (s.getX(), s.getY(), s.getYaw())), 3
+    if isinstance(space, ob.SE3StateSpace):
+        def se3(s):
+            r = s.rotation()
+            return (s.getX(), s.getY(), s.getZ(), r.x, r.y, r.z, r.w)
+        return se3, 7
+    if isinstance(space, ob.RealVectorStateSpace):
+        dim = space.getDimension()
+        if dim == 2:
+            return (lambda s: (s[0], s[1])), 2
+        if dim == 3:
+            return (lambda s: (s[0], s[1], s[2])), 3
+        return (lambda s: tuple(s[0:dim])), dim
+    if isinstance(space, ob.SO2StateSpace):
+        return (lambda s: (s.value,)), 1
+    if isinstance(space, ob.SO3StateSpace):
+        return (lambda s: (s.x, s.y, s.z, s.w)), 4
+    return None
+
+
+def _reader(space: ob.StateSpace) -> tuple[StateReader, int] | None:
+    leaf = _leaf_reader(space)
+    if leaf is not None:
+        return leaf
+    if isinstance(space, ob.CompoundStateSpace):
+        parts = [_reader(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
+        if not parts or any(p is None for p in parts):
+            return None
+        readers = [p[0] for p in parts]
+        dim = sum(p[1] for p in parts)
+        if all(isinstance(space.getSubspace(i), ob.SO2StateSpace) for i in range(len(parts))):
+            count = len(parts)
+            return (lambda s: tuple(s[i].value for i in range(count))), dim      # a chain of angles
+        return (lambda s: tuple(v for i, read in enumerate(readers) for v in read(s[i]))), dim
+    return None
+
+
+def state_reader(space: ob.StateSpace) -> StateReader | None:
+    """``read(state) -> tuple of floats`` for states of ``space``, or None where a part cannot be read.
+
+    R^n: the coordinates; SE(2), Dubins, Reeds-Shepp: ``(x, y, yaw)``; SE(3):
+    ``(x, y, z, qx, qy, qz, qw)``; SO(2): ``(angle,)``; a compound space: its
+    subspaces' values in order.
+    """
+    found = _reader(space)
+    return None if found is None else found[0]
+
+
+def _leaf_writer(space: ob.StateSpace) -> tuple[StateWriter, int] | None:
+    if isinstance(space, ob.SE2StateSpace):
+        def se2(s, v):
+            s.setXY(float(v[0]), float(v[1]))
+            s.setYaw(float(v[2]))
+        return se2, 3
+    if isinstance(space, ob.SE3StateSpace):
+        def se3(s, v):
+            s.setXYZ(float(v[0]), float(v[1]), float(v[2]))
+            r = s.rotation()
+            r.x, r.y, r.z, r.w = (float(c) for c in v[3:7])
+        return se3, 7
+    if isinstance(space, ob.RealVectorStateSpace):
+        dim = space.getDimension()
+
+        def rn(s, v):
+            for k in range(dim):
+                s[k] = float(v[k])
+        return rn, dim
+    if isinstance(space, ob.SO2StateSpace):
+        def so2(s, v):
+            s.value = float(v[0])
+        return so2, 1
+    if isinstance(space, ob.SO3StateSpace):
+        def so3(s, v):
+            s.x, s.y, s.z, s.w = (float(c) for c in v[:4])
+        return so3, 4
+    return None
+
+
+def _writer(space: ob.StateSpace) -> tuple[StateWriter, int] | None:
+    leaf = _leaf_writer(space)
+    if leaf is not None:
+        return leaf
+    if isinstance(space, ob.CompoundStateSpace):
+        parts = [_writer(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
+        if not parts or any(p is None for p in parts):
+            return None
+        offsets, total = [], 0
+        for _, dim in parts:
+            offsets.append(total)
+            total += dim
+
+        def compound(s, v):
+            for i, ((write, dim), start) in enumerate(zip(parts, offsets)):
+                write(s[i], v[start:start + dim])
+        return compound, total
+    return None
+
+
+def state_writer(space: ob.StateSpace) -> StateWriter:
+    """``write(state, values)``: the inverse of :func:`state_reader`; StateSpaceError where it has none."""
+    found = _writer(space)
+    if found is None:
+        raise StateSpaceError(f"ptr_ompl cannot write states of {space.getName()} ({type(space).__name__}): "
+                              "it writes R^n, SO(2), SO(3), SE(2), SE(3) (Dubins, Reeds-Shepp) and compounds of them")
+    return found[0]
+
+
+def space_traits(si: ob.SpaceInformation) -> SpaceTraits:
+    """The :class:`SpaceTraits` of ``si``'s state space (read once; the space's own answers, nothing assumed)."""
+    space = si.getStateSpace()
+    found = _reader(space)
+    return SpaceTraits(
+        name=f"{space.getName()} ({type(space).__name__})",
+        symmetric_distance=bool(space.hasSymmetricDistance()),
+        symmetric_interpolate=bool(space.hasSymmetricInterpolate()),
+        metric=bool(space.isMetricSpace()),
+        values=None if found is None else found[0],
+        dimension=0 if found is None else found[1],
+    )
+
+
+def state_key(si: ob.SpaceInformation) -> StateReader | None:
+    """A function giving a hashable key of a state (its exact values), or None where they cannot be read."""
+    return state_reader(si.getStateSpace())
+
+
+def require(traits: SpaceTraits, method: str, *, symmetric_distance: bool = False,
+            symmetric_interpolate: bool = False, metric: bool = False) -> None:
+    """Raise :class:`StateSpaceError` naming the first property ``method`` needs that the space lacks."""
+    needs = (("symmetric_distance", symmetric_distance, "a symmetric distance (hasSymmetricDistance())"),
+             ("symmetric_interpolate", symmetric_interpolate, "a symmetric interpolation (hasSymmetricInterpolate())"),
+             ("metric", metric, "a metric distance (isMetricSpace(): symmetric, with the triangle inequality)"))
+    for attribute, needed, text in needs:
+        if needed and not getattr(traits, attribute):
+            raise StateSpaceError(f"{method} needs {text}, which the space {traits.name} does not offer; "
+                                  "use TautDropIn or PTR there")
