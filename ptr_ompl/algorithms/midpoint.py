@@ -9,9 +9,10 @@
 * :func:`bidirectional_interpolation`: the same pass run forward and backward
   along the path (Jung et al., Sensors 21(21):7425, 2021).
 
-Every step replaces a piece of the path by a piece that is no longer (triangle
-inequality) and whose new segments were all tested, so the results are valid
-and never longer than the input. The callables are those of
+Every step replaces a piece of the path by a piece that is no longer (by the
+triangle inequality in a metric space, by comparing lengths in any other) and
+whose new segments were all tested in the path's direction, so the results
+are valid and never longer than the input. The callables are those of
 :mod:`ptr_ompl.algorithms.primitives`.
 """
 
@@ -42,48 +43,85 @@ DEFAULT_MIDPOINT_TOLERANCE = 1e-4
 DEFAULT_MAX_PASSES = 100
 
 
-def _halvings(parent, child, ancestor, distance, resolution, fraction):
-    """How many interpolation points to try on the legs of ``parent``: 1/2, 1/4, ... of each leg."""
+def _halvings(a, v, b, distance, resolution, fraction):
+    """How many interpolation points to try on the legs ``a -> v`` and ``v -> b``: 1/2, 1/4, ... of each leg."""
     if resolution is None:
         return max(1, math.floor(-math.log2(fraction) + 1e-9))     # the last try is >= fraction
-    longest = max(float(distance(parent, child)), float(distance(parent, ancestor)))
+    longest = max(float(distance(v, b)), float(distance(a, v)))
     if not longest > resolution:
         return 0
     # the k-th try lies longest / 2**k from the parent; stop once that is below the resolution
     return max(1, math.floor(math.log2(longest / resolution)))
 
 
-def _interpolation_pass(path, can_connect, interpolate, distance, resolution, fraction, stats, budget):
-    """One forward pass of Kang, Lim & Jung's method over ``path`` (a list, changed in place).
+class _Space:
+    """The callables of one run and the two rules that depend on the space (see :func:`midpoint_interpolation`)."""
 
-    Stops where ``budget`` refused a test: every change so far was tested.
+    def __init__(self, can_connect, interpolate, distance, symmetric, metric):
+        self.can_connect, self.interpolate, self.distance = can_connect, interpolate, distance
+        self.symmetric, self.metric = symmetric, metric
+
+    def before(self, a, v, share):
+        """The point ``share`` of the leg ``a -> v`` away from ``v``, on the motion ``a -> v`` itself."""
+        if self.symmetric:
+            return self.interpolate(v, a, share)
+        return self.interpolate(a, v, 1.0 - share)
+
+    def no_longer(self, old, new):
+        """Whether the piece ``new`` is no longer than ``old`` (always, by the triangle inequality, in a metric space)."""
+        if self.metric:
+            return True
+        d = self.distance
+        return math.fsum(d(x, y) for x, y in zip(new[:-1], new[1:])) <= math.fsum(
+            d(x, y) for x, y in zip(old[:-1], old[1:]))
+
+
+def _interpolation_pass(path, space, resolution, fraction, stats, budget, backward=False):
+    """One pass of Kang, Lim & Jung's method over ``path`` (a list, changed in place); True if it changed.
+
+    The pass moves its focus from start to goal, or (``backward``) from goal
+    to start; either way every triple is ``a -> v -> b`` in the path's
+    order and every motion is tested in that direction. Stops where
+    ``budget`` refused a test: every change so far was tested.
     """
+    can_connect = space.can_connect
     changed = False
-    t = 0
-    while t + 2 < len(path) and not budget.stopped:
-        child, parent, ancestor = path[t], path[t + 1], path[t + 2]
-        if can_connect(child, ancestor):
-            del path[t + 1]                       # PTR: rewire child -> ancestor
+    i = len(path) - 2 if backward else 1          # the vertex v in the middle of the triple
+    while 1 <= i < len(path) - 1 and not budget.stopped:
+        a, v, b = path[i - 1], path[i], path[i + 1]
+        if space.no_longer((a, v, b), (a, b)) and can_connect(a, b):
+            del path[i]                           # PTR: rewire child -> ancestor
             stats.removed += 1
             changed = True
+            if backward:
+                i -= 1                            # the focus stays: its next parent is a
             continue
-        for k in range(1, _halvings(parent, child, ancestor, distance, resolution, fraction) + 1):
+        replaced = False
+        for k in range(1, _halvings(a, v, b, space.distance, resolution, fraction) + 1):
             share = 0.5 ** k
-            p = interpolate(parent, child, share)
-            q = interpolate(parent, ancestor, share)
+            p, q = space.before(a, v, share), space.interpolate(v, b, share)
+            # the leg on the focus' side first, as the paper's pass meets them
+            first, second = ((q, b), (a, p)) if backward else ((a, p), (q, b))
             # p and q lie on free legs, but rounding can move them off by an ulp: test all three
-            if can_connect(p, q) and can_connect(child, p) and can_connect(q, ancestor):
-                path[t + 1:t + 2] = [p, q]
+            if (space.no_longer((a, v, b), (a, p, q, b)) and can_connect(p, q) and can_connect(*first)
+                    and can_connect(*second)):
+                path[i:i + 1] = [p, q]
                 stats.removed += 1
                 stats.inserted += 2
                 changed = True
+                replaced = True
                 break
-        t += 1                                    # the focus moves on (to p when it was inserted)
+        # the focus moves one point on: forward to p (the next triple is p -> q -> b); backward to q,
+        # so the next triple is a -> p -> q, whose middle p took v's place
+        if not backward:
+            i += 1
+        elif not replaced:
+            i -= 1
     return changed
 
 
 def _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                max_checks, max_time, stats, both_ways):
+                max_checks, max_time, stats, both_ways, symmetric, metric):
     """The passes of the midpoint methods: forward only, or alternately forward and backward."""
     resolution = check_positive(resolution, "resolution", allow_none=True)
     fraction = check_fraction(fraction, "fraction")
@@ -92,7 +130,7 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
     stats = stats if stats is not None else RewireStats()
     budget = CheckBudget(max_checks, max_time)
     path = list(points)
-    test = CountedConnect(can_connect, stats, budget)
+    space = _Space(CountedConnect(can_connect, stats, budget), interpolate, distance, bool(symmetric), bool(metric))
 
     def length():
         return math.fsum(float(distance(a, b)) for a, b in zip(path[:-1], path[1:]))
@@ -102,11 +140,7 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
     forward = True
     while len(path) >= 3 and stats.passes < max_passes and quiet < (2 if both_ways else 1) and not budget.stopped:
         stats.passes += 1
-        if not forward:
-            path.reverse()
-        changed = _interpolation_pass(path, test, interpolate, distance, resolution, fraction, stats, budget)
-        if not forward:
-            path.reverse()
+        changed = _interpolation_pass(path, space, resolution, fraction, stats, budget, backward=not forward)
         if changed and tolerance > 0.0:
             previous, current = current, length()
             changed = previous - current > tolerance * previous
@@ -119,7 +153,7 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
 def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                            resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
                            tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES, max_checks=None,
-                           max_time=None, stats=None):
+                           max_time=None, stats=None, symmetric=True, metric=True):
     """Shorten a path by post triangular processing of midpoint interpolation; return the new points.
 
     The method of Kang, Lim & Jung (Applied Sciences 11(18):8483, 2021). A pass
@@ -175,6 +209,16 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
     stats : RewireStats, optional, keyword-only
         Filled with passes, checks, removed and inserted points, and
         ``stopped`` when a budget ran out.
+    symmetric : bool, keyword-only
+        ``interpolate(b, a, t)`` is the point ``interpolate(a, b, 1 - t)``
+        (default True). False (a Dubins car's space, where ``a -> b`` is
+        another curve than ``b -> a``): points on a leg are interpolated in
+        the path's direction, so they lie on the motion the path makes.
+    metric : bool, keyword-only
+        ``distance`` has the triangle inequality (default True), so a
+        shortcut is never longer than the piece it replaces. False: every
+        replacement is compared with ``distance`` in the path's direction
+        first and made only if it is no longer.
 
     Returns
     -------
@@ -197,22 +241,24 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
     []
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       max_checks, max_time, stats, both_ways=False)
+                       max_checks, max_time, stats, both_ways=False, symmetric=symmetric, metric=metric)
 
 
 def bidirectional_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                                 resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
                                 tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES,
-                                max_checks=None, max_time=None, stats=None):
+                                max_checks=None, max_time=None, stats=None, symmetric=True, metric=True):
     """Shorten a path by bidirectional interpolation; return the new points.
 
     The forward process is the pass of :func:`midpoint_interpolation`; the
     backward process runs the same pass from the goal toward the start (Jung
     et al., Sensors 21(21):7425, 2021). Forward and backward passes alternate
     until two in a row change nothing (or gain less than ``tolerance``), or
-    ``max_passes`` passes ran, counting each direction as one. ``can_connect`` is called as ``(a, b)`` and
-    ``(b, a)``, so it must be symmetric, as a motion test in a space without
-    direction is. The options (budgets included) are those of :func:`midpoint_interpolation`.
+    ``max_passes`` passes ran, counting each direction as one. The backward
+    pass only visits the triples in the other order: ``can_connect(a, b)``
+    is always asked in the path's direction, so it works where a motion
+    ``a -> b`` differs from ``b -> a``. The options (budgets, ``symmetric``
+    and ``metric`` included) are those of :func:`midpoint_interpolation`.
 
     >>> free = lambda a, b: not crosses_example_wall(a, b)
     >>> path = bidirectional_interpolation([(0.0, 0.0), (2.0, 5.0), (4.0, 0.0)], free)
@@ -220,5 +266,5 @@ def bidirectional_interpolation(points, can_connect, interpolate=linear_interpol
     [(0.0, 0.0), (2.0, 4.0), (4.0, 0.0)]
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       max_checks, max_time, stats, both_ways=True)
+                       max_checks, max_time, stats, both_ways=True, symmetric=symmetric, metric=metric)
 

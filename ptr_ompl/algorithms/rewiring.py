@@ -46,7 +46,7 @@ class RewireStats:
     stopped: str = ""
 
 
-def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=None, stats=None):
+def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=None, stats=None, no_longer=None):
     """Shorten a polyline by Post Triangular Rewiring; return the kept points.
 
     Parameters
@@ -65,6 +65,12 @@ def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=N
     stats : RewireStats, optional, keyword-only
         Filled with the number of passes, checks and deletions, and
         ``stopped`` when a budget ran out.
+    no_longer : callable or None, keyword-only
+        ``no_longer(a, b, c) -> bool``: the segment ``a``-``c`` is no longer
+        than ``a``-``b``-``c``. Asked before ``can_connect`` (it costs no
+        segment test); a deletion it refuses is not made. For a space without
+        the triangle inequality (a Dubins car's); None (default): the
+        triangle inequality is assumed, as in any metric space.
 
     Returns
     -------
@@ -84,6 +90,8 @@ def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=N
     []
     >>> post_triangular_rewiring([7], lambda a, b: True)
     [7]
+    >>> post_triangular_rewiring([0, 5, 1], lambda a, b: True, no_longer=lambda a, b, c: False)
+    [0, 5, 1]
     """
     path = list(points)
     stats = stats if stats is not None else RewireStats()
@@ -94,6 +102,9 @@ def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=N
         stats.passes += 1
         t = 0
         while t + 2 < len(path):         # q_parent is not the last point
+            if no_longer is not None and not no_longer(path[t], path[t + 1], path[t + 2]):
+                t += 1                   # the shortcut would lengthen the path here: not a rewiring
+                continue
             if not budget.grant(1):      # out of budget: the path so far is valid
                 stats.stopped = budget.stopped
                 return path

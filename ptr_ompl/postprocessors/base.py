@@ -15,7 +15,7 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from ..adapters import check_path_states, path_from_array, polygon_validator_of, read_planar_path
+from ..adapters import check_path_states, path_from_array, polygon_validator_of, read_planar_path, space_traits
 from ..algorithms import RewireStats
 from ..errors import PathError, StateSpaceError
 from ..maps import check_clearance
@@ -24,13 +24,14 @@ __all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor"]
 
 
 class _PathContext:
-    """What a post-processor knows about ``si``: the polygon map behind it, if any."""
+    """What a post-processor knows about ``si``: what its space offers, the polygon map behind it, if any."""
 
     def __init__(self, si, clearance):
         if not isinstance(si, ob.SpaceInformation):
             raise StateSpaceError(f"si must be an ompl.base.SpaceInformation, not {type(si).__name__} "
                                   "(from a SimpleSetup, pass ss.getSpaceInformation())")
         self.si = si
+        self.traits = space_traits(si)          # the space's promises, read once
         self.clearance = check_clearance(clearance)
         validator = polygon_validator_of(si)
         self.world = None
@@ -117,8 +118,13 @@ class PathPostProcessor:
     polygon map: the path's ``(n, 2)`` coordinates in, new coordinates out)
     and :meth:`_process_states` (any space: the path's states in, a list of
     states out; it may allocate new ones with ``si.allocState()``).
-    ``self.world`` is the :class:`PolygonMap` behind ``si`` (or None) and
-    ``self.segment_clearance`` the clearance every new segment must keep.
+    ``self.world`` is the :class:`PolygonMap` behind ``si`` (or None),
+    ``self.segment_clearance`` the clearance every new segment must keep and
+    ``self.traits`` what ``si``'s space offers
+    (:class:`~ptr_ompl.adapters.spaces.SpaceTraits`: symmetric distance and
+    interpolation, metric). A subclass that needs a property refuses a space
+    without it in ``__init__`` (:func:`~ptr_ompl.adapters.spaces.require`),
+    before it touches any path.
 
     ``lazy_input_check`` (a class attribute, default False): on the generic
     route (any ``si``), validate the input's states first and, after
@@ -147,6 +153,11 @@ class PathPostProcessor:
     @property
     def world(self):
         return self._ctx.world
+
+    @property
+    def traits(self):
+        """What ``si``'s state space offers (:class:`~ptr_ompl.adapters.spaces.SpaceTraits`)."""
+        return self._ctx.traits
 
     @property
     def segment_clearance(self):

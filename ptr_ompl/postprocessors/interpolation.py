@@ -8,10 +8,16 @@
   corners they bend around; the strongest of them (see
   ``python -m ptr_ompl.tools.interpolation_study``).
 
-They work through ``si`` alone: segments are tested with ``si.checkMotion``,
-new states are made by the state space's own ``interpolate`` into
-``si.allocState()`` states and lengths come from ``si.distance``, so any
-metric space with a motion validator works (R^n, SE(2), SE(3), ...). When
+They work through ``si`` alone: segments are tested with ``si.checkMotion``
+in the path's direction, new states are made by the state space's own
+``interpolate`` into ``si.allocState()`` states and lengths come from
+``si.distance``. The midpoint methods work in any space with a motion
+validator: where the space says its interpolation is not symmetric or its
+distance not a metric (``DubinsStateSpace``), they interpolate in the path's
+direction and compare every replacement's length before making it.
+:class:`VertexPulling` needs a symmetric metric space (R^n, SO(2) chains,
+SE(2), SE(3), Reeds-Shepp) and refuses any other with
+:class:`~ptr_ompl.errors.StateSpaceError`. When
 ``si`` comes from :meth:`PolygonMap.simple_setup` the same algorithms run on
 the path's coordinates with linear interpolation and the map's exact tests
 (one GEOS predicate per segment, batched where the algorithm allows).
@@ -23,6 +29,7 @@ import math
 
 import numpy as np
 
+from ..adapters import require
 from ..algorithms.midpoint import (
     DEFAULT_MAX_PASSES,
     DEFAULT_MIDPOINT_FRACTION,
@@ -112,9 +119,10 @@ class _MidpointFamily(PathPostProcessor):
         return np.array(result, dtype=float).reshape(-1, 2)
 
     def _process_states(self, states, stats):
-        si = self.si
+        si, traits = self.si, self.traits
         return type(self)._algorithm(list(states), si.checkMotion, _space_interpolate(si), si.distance,
-                                     stats=stats, **self._options())
+                                     stats=stats, symmetric=traits.symmetric_interpolate, metric=traits.metric,
+                                     **self._options())
 
 
 class MidpointInterpolation(_MidpointFamily):
@@ -129,7 +137,7 @@ class MidpointInterpolation(_MidpointFamily):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Any metric space with a motion validator; a ``PolygonMap`` space is
+        Any space with a motion validator (a Dubins car's too); a ``PolygonMap`` space is
         processed exactly on its coordinates.
     clearance : float, keyword-only
         As for :class:`~ptr_ompl.PostTriangularRewiring` (polygon maps only).
@@ -203,9 +211,12 @@ class VertexPulling(PathPostProcessor):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        Any metric space with a motion validator; a ``PolygonMap`` space is
-        processed exactly on its coordinates, with batched tests where the
-        algorithm allows.
+        A space whose distance and interpolation are symmetric and whose
+        distance is a metric (R^n, SO(2) chains, SE(2), SE(3), Reeds-Shepp);
+        any other (``DubinsStateSpace``) raises
+        :class:`~ptr_ompl.errors.StateSpaceError` naming the property it
+        lacks. A ``PolygonMap`` space is processed exactly on its
+        coordinates, with batched tests where the algorithm allows.
     clearance : float, keyword-only
         As for :class:`~ptr_ompl.PostTriangularRewiring` (polygon maps only).
     check_input : bool, keyword-only
@@ -255,6 +266,8 @@ class VertexPulling(PathPostProcessor):
                  tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
                  dense_pairs=DEFAULT_DENSE_PAIRS, max_checks=None, max_time=None):
         super().__init__(si, clearance=clearance, check_input=check_input)
+        # its backward sweeps and chords assume a -> b is b -> a backwards, and its slides the triangle inequality
+        require(self.traits, "VertexPulling", symmetric_distance=True, symmetric_interpolate=True, metric=True)
         self.window = check_int(window, "window", 2, allow_none=True)
         self.max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)
         self.resolution = check_positive(resolution, "resolution", allow_none=True)

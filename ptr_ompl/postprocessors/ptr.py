@@ -75,8 +75,15 @@ class PostTriangularRewiring(PathPostProcessor):
 
     def _process_states(self, states, stats):
         si = self.si
+        no_longer = None
+        if not self.traits.metric:
+            # no triangle inequality (a Dubins car's space): a deletion must not lengthen the path
+            distance = si.distance
+
+            def no_longer(a, b, c):
+                return distance(a, c) <= distance(a, b) + distance(b, c)
         return post_triangular_rewiring(states, si.checkMotion, stats=stats, max_checks=self.max_checks,
-                                        max_time=self.max_time)
+                                        max_time=self.max_time, no_longer=no_longer)
 
 
 register_post_processor("PTR", PostTriangularRewiring)
