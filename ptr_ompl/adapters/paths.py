@@ -8,8 +8,10 @@ states that Python allocated are never freed by hand.
 from __future__ import annotations
 
 import math
+from typing import cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -110,22 +112,22 @@ def read_planar_path(si, path):
     return xy
 
 
-def path_to_array(path, dim=None):
+def path_to_array(path: og.PathGeometric, dim: int | None = None) -> NDArray[np.float64]:
     """Copy a RealVector ``og.PathGeometric``'s coordinates into an ``(n, dim)`` float array.
 
     The copy is taken before anything can free the states, so it is safe to
     keep after the path changes.
     """
-    states = path.getStates()
+    states = cast(list[ob.RealVectorStateType], path.getStates())     # typed ob.State: RealVector here
     if dim is None:
         dim = 2
     return np.array([[s[k] for k in range(dim)] for s in states], dtype=float).reshape(len(states), dim)
 
 
-def path_from_array(si, points):
+def path_from_array(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometric:
     """A new ``og.PathGeometric`` on ``si`` through the given RealVector coordinates."""
     path = og.PathGeometric(si)
-    state = si.allocState()
+    state = cast(ob.RealVectorStateType, si.allocState())     # typed ob.State: RealVector here
     rows = np.asarray(points, dtype=float).tolist()     # Python floats: assigning numpy scalars costs more
     if rows and len(rows[0]) == 2:
         for x, y in rows:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import cast
+
 from ompl import base as ob
 from ompl import geometric as og
 
@@ -14,7 +16,7 @@ __all__ = ["MAX_SEED", "seed_ompl", "map_bounds", "make_simple_setup"]
 MAX_SEED = 2**32 - 2
 
 
-def seed_ompl(seed):
+def seed_ompl(seed: int) -> None:
     """Seed OMPL's global random generator from a ptr_ompl ``seed`` (an int >= 0).
 
     OMPL refuses the seed 0 (it warns and uses 1), so ptr_ompl's seed ``s``
@@ -37,7 +39,7 @@ def seed_ompl(seed):
 
 
 
-def map_bounds(world):
+def map_bounds(world: PolygonMap) -> ob.RealVectorBounds:
     """``ob.RealVectorBounds(2)`` of ``world``'s rectangle (``world.bounds``): an R^2 or SE(2) space's bounds."""
     bounds = ob.RealVectorBounds(2)
     xmin, ymin, xmax, ymax = world.bounds
@@ -48,7 +50,7 @@ def map_bounds(world):
     return bounds
 
 
-def make_simple_setup(world, clearance=0.0):
+def make_simple_setup(world: PolygonMap, clearance: float = 0.0) -> og.SimpleSetup:
     """An ``og.SimpleSetup`` for ``world``: R^2 over its bounds, exact checkers, its start and goal.
 
     The planner is left unset (SimpleSetup picks a default); set one with
@@ -64,7 +66,8 @@ def make_simple_setup(world, clearance=0.0):
     si = ss.getSpaceInformation()
     ss.setStateValidityChecker(PolygonValidityChecker(si, world, eps))
     si.setMotionValidator(PolygonMotionValidator(si, world, eps))
-    start, goal = si.allocState(), si.allocState()
+    # si.allocState() is typed ob.State; on this R^2 space it is a RealVectorStateType
+    start, goal = cast(ob.RealVectorStateType, si.allocState()), cast(ob.RealVectorStateType, si.allocState())
     start[0], start[1] = world.start
     goal[0], goal[1] = world.goal
     ss.setStartAndGoalStates(start, goal)

@@ -85,8 +85,9 @@ def _reader(space: ob.StateSpace) -> tuple[StateReader, int] | None:
     if leaf is not None:
         return leaf
     if isinstance(space, ob.CompoundStateSpace):
-        parts = [_reader(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
-        if not parts or any(p is None for p in parts):
+        found = [_reader(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
+        parts = [p for p in found if p is not None]
+        if not parts or len(parts) < len(found):
             return None
         readers = [p[0] for p in parts]
         dim = sum(p[1] for p in parts)
@@ -143,10 +144,12 @@ def _writer(space: ob.StateSpace) -> tuple[StateWriter, int] | None:
     if leaf is not None:
         return leaf
     if isinstance(space, ob.CompoundStateSpace):
-        parts = [_writer(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
-        if not parts or any(p is None for p in parts):
+        found = [_writer(space.getSubspace(i)) for i in range(space.getSubspaceCount())]
+        parts = [p for p in found if p is not None]
+        if not parts or len(parts) < len(found):
             return None
-        offsets, total = [], 0
+        offsets: list[int] = []
+        total = 0
         for _, dim in parts:
             offsets.append(total)
             total += dim

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 from ompl import base as ob
 
-from ..maps import check_clearance
+from ..maps import PolygonMap, check_clearance
 
 __all__ = ["PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of"]
 
@@ -19,16 +19,19 @@ class PolygonValidityChecker(ob.StateValidityChecker):
     ``clearance()`` is the distance to the nearest obstacle, negative inside one.
     """
 
-    def __init__(self, si, world, clearance=0.0):
+    def __init__(self, si: ob.SpaceInformation, world: PolygonMap, clearance: float = 0.0) -> None:
         super().__init__(si)
         self.world = world
         self.min_clearance = check_clearance(clearance)
 
-    def isValid(self, state):
-        return self.world.is_free((state[0], state[1]), self.min_clearance)
+    def isValid(self, state: ob.State) -> bool:
+        # The space is R^2 (PolygonMap.simple_setup). An annotation, not typing.cast: no call per check.
+        xy: ob.RealVectorStateType = state  # type: ignore[assignment]
+        return self.world.is_free((xy[0], xy[1]), self.min_clearance)
 
-    def clearance(self, state):
-        return self.world.signed_distance((state[0], state[1]))
+    def clearance(self, state: ob.State) -> float:
+        xy: ob.RealVectorStateType = state  # type: ignore[assignment]  # R^2, as in isValid
+        return self.world.signed_distance((xy[0], xy[1]))
 
 
 class PolygonMotionValidator(ob.MotionValidator):
@@ -39,20 +42,22 @@ class PolygonMotionValidator(ob.MotionValidator):
     calls (OMPL's own counters stay at zero for Python validators).
     """
 
-    def __init__(self, si, world, clearance=0.0):
+    def __init__(self, si: ob.SpaceInformation, world: PolygonMap, clearance: float = 0.0) -> None:
         super().__init__(si)
         self.world = world
         self.min_clearance = check_clearance(clearance)
         self.checks = 0
 
-    def checkMotion(self, s1, s2):
+    def checkMotion(self, s1: ob.State, s2: ob.State) -> bool:
         self.checks += 1
-        return self.world.motion_free(s1[0], s1[1], s2[0], s2[1], self.min_clearance)
+        a: ob.RealVectorStateType = s1  # type: ignore[assignment]  # R^2, as in isValid
+        b: ob.RealVectorStateType = s2  # type: ignore[assignment]
+        return self.world.motion_free(a[0], a[1], b[0], b[1], self.min_clearance)
 
 
 
 
-def polygon_validator_of(si):
+def polygon_validator_of(si: ob.SpaceInformation) -> PolygonMotionValidator | None:
     """``si``'s :class:`PolygonMotionValidator` when ``si`` is a 2-D RealVector space behind one, else None.
 
     Only then are a path's first two coordinates its whole state, so the
@@ -65,7 +70,7 @@ def polygon_validator_of(si):
     return None
 
 
-def polygon_map_of(si):
+def polygon_map_of(si: ob.SpaceInformation) -> PolygonMap | None:
     """The :class:`PolygonMap` behind ``si`` (see :func:`polygon_validator_of`), or None."""
     validator = polygon_validator_of(si)
     return validator.world if validator is not None else None

@@ -14,6 +14,7 @@ friends). Nothing here imports OMPL: points are opaque objects.
 from __future__ import annotations
 
 import math
+from typing import TypeVar
 
 import numpy as np
 
@@ -27,7 +28,11 @@ __all__ = [
     "CountedConnect",
     "Geometry",
     "crosses_example_wall",
+    "Point",
 ]
+
+#: A waypoint of the pure algorithms: any object the caller's callables accept (an OMPL state, an (x, y) tuple).
+Point = TypeVar("Point")
 
 
 # -- callables ------------------------------------------------------------------------------------

@@ -13,9 +13,11 @@ advances. Passes repeat until one deletes nothing.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass
 
 from .budget import CheckBudget
+from .primitives import Point
 
 __all__ = [
     "RewireStats",
@@ -46,7 +48,9 @@ class RewireStats:
     stopped: str = ""
 
 
-def post_triangular_rewiring(points, can_connect, *, max_checks=None, max_time=None, stats=None):
+def post_triangular_rewiring(points: Iterable[Point], can_connect: Callable[[Point, Point], bool], *,
+                             max_checks: int | None = None, max_time: float | None = None,
+                             stats: RewireStats | None = None) -> list[Point]:
     """Shorten a polyline by Post Triangular Rewiring; return the kept points.
 
     Parameters
@@ -119,7 +123,10 @@ _FIRST_RUN = 4
 _RUN_MARGIN = 2
 
 
-def post_triangular_rewiring_batched(points, connect_many, *, max_checks=None, max_time=None, stats=None):
+def post_triangular_rewiring_batched(points: Sequence[Point],
+                                     connect_many: Callable[[list[tuple[int, int]]], Sequence[bool]], *,
+                                     max_checks: int | None = None, max_time: float | None = None,
+                                     stats: RewireStats | None = None) -> list[Point]:
     """Post Triangular Rewiring with segment tests batched; same result as the serial version.
 
     ``connect_many(pairs)`` takes a list of ``(i, j)`` index pairs into

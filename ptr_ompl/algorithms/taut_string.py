@@ -56,8 +56,10 @@ geometric predicates", Discrete & Computational Geometry 18:305-363, 1997.
 from __future__ import annotations
 
 import math
+from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from ..errors import PathError
 from .triangulation import orient, triangulation_of
@@ -353,7 +355,7 @@ def _checked_points(world, points):
     return xy
 
 
-def homotopic_shortest_path(world, points):
+def homotopic_shortest_path(world: Any, points: ArrayLike) -> NDArray[np.float64]:
     """Return the shortest path homotopic to ``points`` in ``world``: the taut string.
 
     Parameters
@@ -395,7 +397,7 @@ def homotopic_shortest_path(world, points):
     return np.array(_string(tri, pts[0], pts[-1], word), dtype=float)
 
 
-def homotopic_shortest_path_length(world, points):
+def homotopic_shortest_path_length(world: Any, points: ArrayLike) -> float:
     """Length of :func:`homotopic_shortest_path` ``(world, points)``: the best any homotopy-keeping
     post-processor can reach from this path."""
     string = homotopic_shortest_path(world, points)

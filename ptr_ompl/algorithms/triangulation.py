@@ -16,6 +16,7 @@ from __future__ import annotations
 
 import weakref
 from fractions import Fraction
+from typing import Any
 
 import numpy as np
 import shapely
@@ -161,7 +162,7 @@ class Triangulation:
         return self.xy[tri[(k + 1) % 3]], self.xy[tri[k]]
 
 
-_CACHE = weakref.WeakKeyDictionary()
+_CACHE: weakref.WeakKeyDictionary[Any, Triangulation] = weakref.WeakKeyDictionary()     # world -> triangulation
 
 
 def triangulation_of(world):

@@ -28,9 +28,12 @@ from __future__ import annotations
 
 import heapq
 import math
+from collections.abc import Sequence
+from typing import Any
 
 import numpy as np
 import shapely
+from numpy.typing import NDArray
 
 from ..errors import PathError
 
@@ -46,7 +49,8 @@ EDGE_CHUNK = 20_000
 _ORIENTATION_TOLERANCE = 1e-9
 
 
-def shortest_path(world, start=None, goal=None):
+def shortest_path(world: Any, start: Sequence[float] | None = None,
+                  goal: Sequence[float] | None = None) -> NDArray[np.float64]:
     """Return the exact shortest collision-free path of ``world`` as waypoints.
 
     Parameters
@@ -105,7 +109,8 @@ def shortest_path(world, start=None, goal=None):
     return nodes[order]
 
 
-def shortest_path_length(world, start=None, goal=None):
+def shortest_path_length(world: Any, start: Sequence[float] | None = None,
+                         goal: Sequence[float] | None = None) -> float:
     """Return the length of the exact shortest collision-free path (see :func:`shortest_path`).
 
     Examples

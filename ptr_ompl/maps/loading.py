@@ -10,6 +10,8 @@
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
 from importlib import resources
 from pathlib import Path
 
@@ -25,7 +27,7 @@ BUNDLED_DIR = "bundled_maps"
 IMAGE_MAP_SUFFIXES = (".yaml", ".yml", ".pgm", ".ppm", ".png")
 
 
-def bundled_dir():
+def bundled_dir() -> Path:
     """The folder of the bundled map files: inside the installed package, or ``maps/`` in a source checkout."""
     installed = resources.files("ptr_ompl") / BUNDLED_DIR
     if installed.is_dir():
@@ -33,7 +35,7 @@ def bundled_dir():
     return Path(__file__).resolve().parents[2] / "maps"  # a source checkout
 
 
-def bundled_map_names(images=False):
+def bundled_map_names(images: bool = False) -> list[str]:
     """Names of the maps shipped with ptr_ompl, sorted: the paper's four (``["map1", ..., "map4"]``).
 
     With ``images=True`` also the image maps of ``maps/images/`` (a maze and a floor plan, loaded from
@@ -46,14 +48,15 @@ def bundled_map_names(images=False):
     return sorted(names)
 
 
-def _bundled_path(name):
+def _bundled_path(name: str) -> Path | None:
     for folder in (bundled_dir(), bundled_dir() / "images"):
         if (folder / f"{name}.json").is_file():
             return folder / f"{name}.json"
     return None
 
 
-def load_map(name_or_path, *, start=None, goal=None, step=None):
+def load_map(name_or_path: str | os.PathLike[str] | PolygonMap, *, start: Sequence[float] | None = None,
+             goal: Sequence[float] | None = None, step: float | None = None) -> PolygonMap:
     """Load a map: a bundled one by name, a map file by path, or an image map.
 
     A ``.yaml``/``.yml`` (ROS ``map_server``) or ``.pgm``/``.ppm``/``.png`` path
@@ -80,7 +83,7 @@ def load_map(name_or_path, *, start=None, goal=None, step=None):
     return world.with_query(start=start, goal=goal, step=step)
 
 
-def _load_file_or_name(name_or_path):
+def _load_file_or_name(name_or_path: str | os.PathLike[str] | PolygonMap) -> PolygonMap:
     if isinstance(name_or_path, PolygonMap):
         return name_or_path
     if not isinstance(name_or_path, (str, Path)):

@@ -10,18 +10,27 @@ are the ones ``ptr_ompl`` exports.
 
 from __future__ import annotations
 
+import os
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import NDArray
+
 from ..algorithms import visibility_graph
 from .loading import load_map
+from .polygon_map import PolygonMap
 
 __all__ = ["shortest_path", "shortest_path_length"]
 
 
-def shortest_path(world, start=None, goal=None):
+def shortest_path(world: str | os.PathLike[str] | PolygonMap, start: Sequence[float] | None = None,
+                  goal: Sequence[float] | None = None) -> NDArray[np.float64]:
     """:func:`ptr_ompl.algorithms.visibility_graph.shortest_path` on ``load_map(world)``: a PolygonMap, a
     bundled map name or a map file."""
     return visibility_graph.shortest_path(load_map(world), start, goal)
 
 
-def shortest_path_length(world, start=None, goal=None):
+def shortest_path_length(world: str | os.PathLike[str] | PolygonMap, start: Sequence[float] | None = None,
+                         goal: Sequence[float] | None = None) -> float:
     """The length of :func:`shortest_path` ``(world, start, goal)``."""
     return visibility_graph.shortest_path_length(load_map(world), start, goal)

@@ -28,17 +28,24 @@ from __future__ import annotations
 
 import copy
 import math
+import os
 import re
+from collections.abc import Iterable, Mapping, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 import shapely
+from numpy.typing import ArrayLike, NDArray
 from shapely import lib
 
 from ..errors import MapError, ParameterError
 from .map_file import FORMAT_NAME, FORMAT_VERSION, check_map_fields, format_map_json, read_map_json
 from .validation import check_clearance, extent_text, is_unicode_text, number, obstacle
 from .validation import point as as_point
+
+if TYPE_CHECKING:      # for the annotation of simple_setup only: the maps never import OMPL at run time
+    from ompl import geometric as og
 
 __all__ = [
     "DEFAULT_STEP",
@@ -117,8 +124,11 @@ class PolygonMap:
     #: other maps: what a pixel-lookup checker needs. Not written to map files.
     raster = None
 
-    def __init__(self, width, height, obstacles, start, goal, *, step=DEFAULT_STEP, name=None,
-                 description="", source=None, origin=(0.0, 0.0), pinches=(), units="px"):
+    def __init__(self, width: float, height: float, obstacles: Iterable[Any], start: Sequence[float],
+                 goal: Sequence[float], *, step: float = DEFAULT_STEP, name: str | None = None,
+                 description: str = "", source: str | os.PathLike[str] | None = None,
+                 origin: Sequence[float] = (0.0, 0.0), pinches: Iterable[Sequence[float]] = (),
+                 units: str = "px") -> None:
         where = self._init_header(width, height, step, name, description, source, origin, units)
         if isinstance(obstacles, (str, bytes, shapely.Geometry)) or not hasattr(obstacles, "__iter__"):
             raise MapError(f"{where}: obstacles {obstacles!r} must be a list of polygons")
@@ -132,8 +142,11 @@ class PolygonMap:
         self._init_query(start, goal, where)
 
     @classmethod
-    def from_obstacle_region(cls, width, height, region, start, goal, *, step=DEFAULT_STEP, name=None,
-                             description="", source=None, origin=(0.0, 0.0), pinches=(), units="px"):
+    def from_obstacle_region(cls, width: float, height: float, region: shapely.Polygon | shapely.MultiPolygon,
+                             start: Sequence[float], goal: Sequence[float], *, step: float = DEFAULT_STEP,
+                             name: str | None = None, description: str = "",
+                             source: str | os.PathLike[str] | None = None, origin: Sequence[float] = (0.0, 0.0),
+                             pinches: Iterable[Sequence[float]] = (), units: str = "px") -> PolygonMap:
         """A map whose obstacle region is one valid shapely (Multi)Polygon, holes allowed.
 
         The fast path for raster maps (:mod:`ptr_ompl.maps.images`): the
@@ -207,7 +220,8 @@ class PolygonMap:
             self._pinches = shapely.multipoints(np.array(pinch_xy, dtype=float))
             shapely.prepare(self._pinches)
 
-    def with_query(self, *, start=None, goal=None, step=None):
+    def with_query(self, *, start: Sequence[float] | None = None, goal: Sequence[float] | None = None,
+                   step: float | None = None) -> PolygonMap:
         """A copy of the map with another start, goal or step (None keeps the map's own), checked as usual.
 
         >>> world = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)]], (10, 10), (90, 10))
@@ -231,7 +245,8 @@ class PolygonMap:
         if self.start == self.goal:
             raise MapError(f"{where}: start and goal are both {self.start}; they must differ")
 
-    def check_query_point(self, value, label="point", where=None):
+    def check_query_point(self, value: Sequence[float], label: str = "point",
+                          where: str | None = None) -> tuple[float, float]:
         """``value`` as an ``(x, y)`` tuple of floats if it is a free point of the map, else a MapError.
 
         The rule for a start, a goal or any query point: a finite pair inside
@@ -263,7 +278,7 @@ class PolygonMap:
             raise MapError(f"{where}: {label} {xy} lies {place}; start and goal must be free")
         return xy
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
         return (f"PolygonMap({label}{self.width:g} x {self.height:g}, {len(self.obstacles)} obstacles, "
                 f"start={self.start}, goal={self.goal}, step={self.step:g})")
@@ -271,18 +286,18 @@ class PolygonMap:
     # -- geometry ---------------------------------------------------------------------------------
 
     @property
-    def bounds(self):
+    def bounds(self) -> tuple[float, float, float, float]:
         """``(xmin, ymin, xmax, ymax)`` of the map."""
         x0, y0 = self.origin
         return (x0, y0, x0 + self.width, y0 + self.height)
 
     @property
-    def free_region(self):
+    def free_region(self) -> shapely.Geometry:
         """The closed free space as a shapely geometry (map rectangle minus obstacle interiors)."""
         return self._free
 
     @property
-    def obstacle_union(self):
+    def obstacle_union(self) -> shapely.Geometry:
         """The union of all obstacles as one shapely geometry."""
         return self._union
 
@@ -291,7 +306,7 @@ class PolygonMap:
         return ((xy[:, 0] >= x0) & (xy[:, 0] <= x1)
                 & (xy[:, 1] >= y0) & (xy[:, 1] <= y1))
 
-    def points_free(self, points, clearance=0.0):
+    def points_free(self, points: ArrayLike, clearance: float = 0.0) -> NDArray[np.bool_]:
         """Vectorized :meth:`is_free`: a boolean array, one entry per row of ``points`` (n x 2).
 
         Non-finite coordinates are never free.
@@ -312,7 +327,7 @@ class PolygonMap:
             ok[idx] &= ~shapely.intersects_xy(self._pinches, xy[idx, 0], xy[idx, 1])
         return ok
 
-    def segments_free(self, starts, ends, clearance=0.0):
+    def segments_free(self, starts: ArrayLike, ends: ArrayLike, clearance: float = 0.0) -> NDArray[np.bool_]:
         """Vectorized :meth:`segment_free`: one boolean per pair of rows of ``starts`` and ``ends``.
 
         Each segment is tested exactly (one GEOS predicate per segment, no
@@ -331,7 +346,7 @@ class PolygonMap:
             ok[idx] = self.finite_segments_free(np.stack([a[idx], b[idx]], axis=1), eps)
         return ok
 
-    def motion_free(self, x1, y1, x2, y2, clearance=0.0):
+    def motion_free(self, x1: float, y1: float, x2: float, y2: float, clearance: float = 0.0) -> bool:
         """:meth:`segment_free` for one segment given as four floats: the OMPL motion validator's fast path."""
         if clearance == 0.0 and math.isfinite(x1 + y1 + x2 + y2):
             line = lib.linestrings(np.array([[x1, y1], [x2, y2]]), _NAN_ALLOW)
@@ -340,7 +355,7 @@ class PolygonMap:
             return bool(lib.covers(self._free, line))
         return self.segment_free((x1, y1), (x2, y2), clearance)
 
-    def pairs_free(self, points, pairs, clearance=0.0):
+    def pairs_free(self, points: ArrayLike, pairs: ArrayLike, clearance: float = 0.0) -> NDArray[np.bool_]:
         """Whether the segments ``points[i]``-``points[j]`` for the ``(i, j)`` rows of ``pairs`` are free.
 
         The fast form the post-processors use: ``points`` (n x 2) must be
@@ -349,7 +364,7 @@ class PolygonMap:
         eps = check_clearance(clearance)
         return self.finite_segments_free(np.asarray(points, dtype=float)[np.asarray(pairs, dtype=np.intp)], eps)
 
-    def finite_segments_free(self, coords, clearance=0.0):
+    def finite_segments_free(self, coords: NDArray[np.float64], clearance: float = 0.0) -> NDArray[np.bool_]:
         """The unchecked batch test: one boolean per segment of ``coords``, a ``(k, 2, 2)`` float array.
 
         The fast form for callers that already hold validated, finite
@@ -386,7 +401,7 @@ class PolygonMap:
             return inside
         return inside & (shapely.distance(self._union, lines) >= eps)
 
-    def finite_polyline_free(self, xy, clearance=0.0):
+    def finite_polyline_free(self, xy: NDArray[np.float64], clearance: float = 0.0) -> bool:
         """The unchecked whole-path test: True when every segment of the polyline ``xy`` (``(n, 2)``, n >= 2) is free.
 
         Same answer as ``finite_segments_free`` on its ``n - 1`` segments, all
@@ -409,17 +424,17 @@ class PolygonMap:
             return False
         return not self.obstacles or bool(shapely.distance(self._union, shapely.linestrings(xy)) >= clearance)
 
-    def is_free(self, point, clearance=0.0):
+    def is_free(self, point: Sequence[float], clearance: float = 0.0) -> bool:
         """True when ``point`` lies in the map and outside every obstacle's interior
         (at distance ``>= clearance`` from every obstacle when ``clearance > 0``)."""
         return bool(self.points_free(np.asarray(point, dtype=float).reshape(1, 2), clearance)[0])
 
-    def segment_free(self, a, b, clearance=0.0):
+    def segment_free(self, a: Sequence[float], b: Sequence[float], clearance: float = 0.0) -> bool:
         """True when the whole segment ``a``-``b`` is free (see :meth:`is_free`), tested exactly."""
         return bool(self.segments_free(np.asarray(a, dtype=float).reshape(1, 2),
                                        np.asarray(b, dtype=float).reshape(1, 2), clearance)[0])
 
-    def signed_distance(self, point):
+    def signed_distance(self, point: Sequence[float]) -> float:
         """Distance from ``point`` to the nearest obstacle boundary, negative inside an obstacle.
 
         ``inf`` on a map without obstacles.
@@ -430,7 +445,7 @@ class PolygonMap:
         d = float(shapely.distance(self._boundary, shapely.Point(x, y)))
         return -d if bool(shapely.contains_xy(self._union, x, y)) else d
 
-    def path_free(self, points, clearance=0.0):
+    def path_free(self, points: ArrayLike, clearance: float = 0.0) -> bool:
         """True when every segment of the polyline ``points`` is free (a 1-point path: that point)."""
         xy = np.asarray(points, dtype=float).reshape(-1, 2)
         if len(xy) == 0:
@@ -441,7 +456,7 @@ class PolygonMap:
 
     # -- OMPL ---------------------------------------------------------------------------------------
 
-    def simple_setup(self, clearance=0.0):
+    def simple_setup(self, clearance: float = 0.0) -> og.SimpleSetup:
         """An ``og.SimpleSetup`` over this map: R^2 bounds, exact checkers, start and goal set.
 
         See :func:`ptr_ompl.adapters.make_simple_setup`. The one place the maps call up into the OMPL
@@ -453,7 +468,7 @@ class PolygonMap:
 
     # -- files ----------------------------------------------------------------------------------
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The map as a JSON-ready dict in the documented file format."""
         data = {"format": FORMAT_NAME, "version": FORMAT_VERSION}
         if self.name is not None:
@@ -471,12 +486,12 @@ class PolygonMap:
         data["obstacles"] = self._records
         return data
 
-    def to_file(self, path):
+    def to_file(self, path: str | os.PathLike[str]) -> None:
         """Write the map as JSON (format version 1, one obstacle per line)."""
         Path(path).write_text(format_map_json(self.to_dict()), encoding="utf-8")
 
     @classmethod
-    def from_dict(cls, data, *, source=None):
+    def from_dict(cls, data: Mapping[str, Any], *, source: str | os.PathLike[str] | None = None) -> PolygonMap:
         """Build a map from a dict in the file format; ``source`` names it in error messages."""
         check_map_fields(data, str(source) if source is not None else "map")
         return cls(data["width"], data["height"], data["obstacles"], data["start"], data["goal"],
@@ -486,6 +501,6 @@ class PolygonMap:
                    units=data.get("units", "px"))
 
     @classmethod
-    def from_file(cls, path):
+    def from_file(cls, path: str | os.PathLike[str]) -> PolygonMap:
         """Read a map file (JSON, see ``docs/maps.md``); errors name the file."""
         return cls.from_dict(read_map_json(path), source=Path(path).name)

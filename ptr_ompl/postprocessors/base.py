@@ -18,7 +18,7 @@ from ompl import geometric as og
 from ..adapters import check_path_states, path_from_array, polygon_validator_of, read_planar_path
 from ..algorithms import RewireStats
 from ..errors import PathError, StateSpaceError
-from ..maps import check_clearance
+from ..maps import PolygonMap, check_clearance
 
 __all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor"]
 
@@ -127,32 +127,32 @@ class PathPostProcessor:
     keeps as they are and tests every segment it creates.
     """
 
-    name = None
+    name: str | None = None
     lazy_input_check = False
 
-    def __init__(self, si, *, clearance=0.0, check_input=True):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True) -> None:
         self._ctx = _PathContext(si, clearance)
         self.check_input = bool(check_input)
         self.last_stats = RewireStats()
 
     @property
-    def si(self):
+    def si(self) -> ob.SpaceInformation:
         return self._ctx.si
 
     @property
-    def clearance(self):
+    def clearance(self) -> float:
         """The minimum clearance epsilon new segments keep."""
         return self._ctx.clearance
 
     @property
-    def world(self):
+    def world(self) -> PolygonMap | None:
         return self._ctx.world
 
     @property
-    def segment_clearance(self):
+    def segment_clearance(self) -> float:
         return self._ctx.segment_clearance
 
-    def rewire(self, path):
+    def rewire(self, path: og.PathGeometric) -> bool:
         """Shorten ``path`` (an ``og.PathGeometric``) in place; True iff it changed.
 
         A path of 2 states is returned untouched (False); 0 or 1 states, NaN
@@ -210,11 +210,11 @@ class PathPostProcessor:
         return connect_many
 
 
-POST_PROCESSORS = {}
+POST_PROCESSORS: dict[str, type[PathPostProcessor]] = {}
 """Every registered post-processor class by name (``"PTR"``, ``"VertexPulling"``, ...)."""
 
 
-def register_post_processor(name, cls):
+def register_post_processor(name: str, cls: type[PathPostProcessor]) -> type[PathPostProcessor]:
     """Add a post-processor class to :data:`POST_PROCESSORS` under ``name``."""
     if name in POST_PROCESSORS and POST_PROCESSORS[name] is not cls:
         raise ValueError(f"a post-processor named {name!r} is already registered")

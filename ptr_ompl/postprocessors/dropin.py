@@ -11,6 +11,7 @@ a polygon map.
 from __future__ import annotations
 
 from ompl import base as ob
+from ompl import geometric as og
 
 from ..adapters import check_path_states, state_key
 from ..algorithms import RewireStats
@@ -83,11 +84,13 @@ class TautDropIn(PathPostProcessor):
 
     name = "TautDropIn"
 
-    def __init__(self, si, *, clearance=0.0, check_input=True, margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE,
-                 max_sweeps=DEFAULT_MAX_SWEEPS, bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None,
-                 safety=None, rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE,
-                 jump_bisections=DEFAULT_JUMP_BISECTIONS, standoff=DEFAULT_STANDOFF,
-                 min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
+                 margin: float = DEFAULT_MARGIN, tolerance: float = DEFAULT_TOLERANCE,
+                 max_sweeps: int = DEFAULT_MAX_SWEEPS, bisections: int = DEFAULT_BISECTIONS,
+                 max_checks: int | None = None, max_time: float | None = None,
+                 safety: int | None = None, rounds: int = DEFAULT_ROUNDS, dense: int = DEFAULT_DENSE,
+                 jump_bisections: int = DEFAULT_JUMP_BISECTIONS, standoff: float = DEFAULT_STANDOFF,
+                 min_gain: float = DEFAULT_MIN_GAIN, long_tests: int = DEFAULT_LONG_TESTS) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.clearance > 0.0:
             # on a polygon map the base class would accept it, but every test here is si.isValid's
@@ -107,7 +110,7 @@ class TautDropIn(PathPostProcessor):
         self.long_tests = _check_optional(long_tests, "long_tests", integer=True)
         self.dropin_stats = DropInStats()
 
-    def rewire(self, path):
+    def rewire(self, path: og.PathGeometric) -> bool:
         """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
         from ompl import geometric as og
         stats = RewireStats()

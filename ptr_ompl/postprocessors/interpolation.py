@@ -20,8 +20,11 @@ the path's coordinates with linear interpolation and the map's exact tests
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from typing import Any
 
 import numpy as np
+from ompl import base as ob
 
 from ..algorithms.midpoint import (
     DEFAULT_MAX_PASSES,
@@ -89,11 +92,12 @@ def _planar_points(xy):
 class _MidpointFamily(PathPostProcessor):
     """Shared options and plumbing of the two midpoint-interpolation post-processors."""
 
-    _algorithm = None
+    _algorithm: Callable[..., list[Any]] | None = None
 
-    def __init__(self, si, *, clearance=0.0, check_input=True, resolution=None,
-                 fraction=DEFAULT_MIDPOINT_FRACTION, tolerance=DEFAULT_MIDPOINT_TOLERANCE,
-                 max_passes=DEFAULT_MAX_PASSES, max_checks=None, max_time=None):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
+                 resolution: float | None = None, fraction: float = DEFAULT_MIDPOINT_FRACTION,
+                 tolerance: float = DEFAULT_MIDPOINT_TOLERANCE, max_passes: int = DEFAULT_MAX_PASSES,
+                 max_checks: int | None = None, max_time: float | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         self.resolution = check_positive(resolution, "resolution", allow_none=True)
         self.fraction = check_fraction(fraction, "fraction")
@@ -250,10 +254,12 @@ class VertexPulling(PathPostProcessor):
 
     name = "VertexPulling"
 
-    def __init__(self, si, *, clearance=0.0, check_input=True, window=DEFAULT_WINDOW,
-                 max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
-                 tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
-                 dense_pairs=DEFAULT_DENSE_PAIRS, max_checks=None, max_time=None):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
+                 window: int | None = DEFAULT_WINDOW, max_pairs: int | None = DEFAULT_MAX_PAIRS,
+                 resolution: float | None = None, fraction: float = DEFAULT_PULL_FRACTION,
+                 tolerance: float = DEFAULT_TOLERANCE, max_sweeps: int = DEFAULT_MAX_SWEEPS,
+                 dense_points: int | None = DEFAULT_DENSE_POINTS, dense_pairs: int = DEFAULT_DENSE_PAIRS,
+                 max_checks: int | None = None, max_time: float | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         self.window = check_int(window, "window", 2, allow_none=True)
         self.max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)

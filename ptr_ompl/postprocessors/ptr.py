@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ompl import base as ob
+
 from ..algorithms import post_triangular_rewiring, post_triangular_rewiring_batched
 from ..algorithms.options import check_budgets
 from .base import PathPostProcessor, register_post_processor
@@ -64,7 +66,8 @@ class PostTriangularRewiring(PathPostProcessor):
     name = "PTR"
     lazy_input_check = True
 
-    def __init__(self, si, *, clearance=0.0, check_input=True, max_checks=None, max_time=None):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
+                 max_checks: int | None = None, max_time: float | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         self.max_checks, self.max_time = check_budgets(max_checks, max_time)
 

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from ompl import base as ob
+
 from ..algorithms import homotopic_shortest_path
 from ..errors import StateSpaceError
 from .base import PathPostProcessor, register_post_processor
@@ -49,7 +51,7 @@ class HomotopicShortestPath(PathPostProcessor):
 
     name = "HomotopicShortestPath"
 
-    def __init__(self, si, *, clearance=0.0, check_input=True):
+    def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.world is None:
             raise StateSpaceError(
