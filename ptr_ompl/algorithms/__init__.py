@@ -14,6 +14,7 @@ two exact geometric algorithms, from a *world* object with the interface of
   :mod:`.budget`: the ``max_checks`` / ``max_time`` budget of the iterating ones.
 * :mod:`.visibility_graph`: the exact shortest path (visibility graph + Dijkstra).
 * :mod:`.taut_string` (over :mod:`.triangulation`): the shortest homotopic path.
+* :mod:`.world`: :class:`~.world.PolygonWorld`, what those two geometric algorithms read of a world.
 """
 
 from .budget import CheckBudget

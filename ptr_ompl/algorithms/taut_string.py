@@ -56,13 +56,13 @@ geometric predicates", Discrete & Computational Geometry 18:305-363, 1997.
 from __future__ import annotations
 
 import math
-from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from ..errors import PathError
 from .triangulation import orient, triangulation_of
+from .world import PolygonWorld
 
 __all__ = ["homotopic_shortest_path", "homotopic_shortest_path_length"]
 
@@ -355,7 +355,7 @@ def _checked_points(world, points):
     return xy
 
 
-def homotopic_shortest_path(world: Any, points: ArrayLike) -> NDArray[np.float64]:
+def homotopic_shortest_path(world: PolygonWorld, points: ArrayLike) -> NDArray[np.float64]:
     """Return the shortest path homotopic to ``points`` in ``world``: the taut string.
 
     Parameters
@@ -397,7 +397,7 @@ def homotopic_shortest_path(world: Any, points: ArrayLike) -> NDArray[np.float64
     return np.array(_string(tri, pts[0], pts[-1], word), dtype=float)
 
 
-def homotopic_shortest_path_length(world: Any, points: ArrayLike) -> float:
+def homotopic_shortest_path_length(world: PolygonWorld, points: ArrayLike) -> float:
     """Length of :func:`homotopic_shortest_path` ``(world, points)``: the best any homotopy-keeping
     post-processor can reach from this path."""
     string = homotopic_shortest_path(world, points)

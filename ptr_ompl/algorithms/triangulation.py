@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import weakref
 from fractions import Fraction
-from typing import Any
 
 import numpy as np
 import shapely
+
+from .world import PolygonWorld
 
 __all__ = ["orient", "orient_exact", "Triangulation", "triangulation_of"]
 
@@ -162,10 +163,10 @@ class Triangulation:
         return self.xy[tri[(k + 1) % 3]], self.xy[tri[k]]
 
 
-_CACHE: weakref.WeakKeyDictionary[Any, Triangulation] = weakref.WeakKeyDictionary()     # world -> triangulation
+_CACHE: weakref.WeakKeyDictionary[PolygonWorld, Triangulation] = weakref.WeakKeyDictionary()
 
 
-def triangulation_of(world):
+def triangulation_of(world: PolygonWorld) -> Triangulation:
     """The (cached) triangulation of ``world``'s free region."""
     tri = _CACHE.get(world)
     if tri is None:

@@ -29,13 +29,13 @@ from __future__ import annotations
 import heapq
 import math
 from collections.abc import Sequence
-from typing import Any
 
 import numpy as np
 import shapely
 from numpy.typing import NDArray
 
 from ..errors import PathError
+from .world import PolygonWorld
 
 __all__ = ["shortest_path", "shortest_path_length"]
 
@@ -49,7 +49,7 @@ EDGE_CHUNK = 20_000
 _ORIENTATION_TOLERANCE = 1e-9
 
 
-def shortest_path(world: Any, start: Sequence[float] | None = None,
+def shortest_path(world: PolygonWorld, start: Sequence[float] | None = None,
                   goal: Sequence[float] | None = None) -> NDArray[np.float64]:
     """Return the exact shortest collision-free path of ``world`` as waypoints.
 
@@ -109,7 +109,7 @@ def shortest_path(world: Any, start: Sequence[float] | None = None,
     return nodes[order]
 
 
-def shortest_path_length(world: Any, start: Sequence[float] | None = None,
+def shortest_path_length(world: PolygonWorld, start: Sequence[float] | None = None,
                          goal: Sequence[float] | None = None) -> float:
     """Return the length of the exact shortest collision-free path (see :func:`shortest_path`).
 
