@@ -12,13 +12,23 @@ bundled map (``map1.png`` .. ``map4.png``).
 from __future__ import annotations
 
 import argparse
+import os
+from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import NamedTuple
+from typing import TYPE_CHECKING, Any, NamedTuple, cast
 
 import numpy as np
+from numpy.typing import ArrayLike, NDArray
 
 from .errors import ParameterError
 from .maps import PolygonMap, bundled_map_names, load_map
+
+if TYPE_CHECKING:      # matplotlib and OMPL load only when a function needs them
+    from matplotlib.axes import Axes
+    from matplotlib.lines import Line2D
+    from matplotlib.patches import Patch
+    from matplotlib.text import Text
+    from ompl import geometric as og
 
 __all__ = [
     "MapArtists",
@@ -44,19 +54,19 @@ DEFAULT_DPI = 120
 class MapArtists(NamedTuple):
     """The artists :func:`plot_map` adds: one per map element, so callers can restyle them."""
 
-    free: object
+    free: Patch
     """The map rectangle (a ``Rectangle`` patch) drawn as free space."""
-    obstacles: list
+    obstacles: list[Patch]
     """One ``Polygon`` patch per obstacle, in the map's order."""
-    start: object
+    start: Patch
     """The start circle (a ``Circle`` patch)."""
-    goal: object
+    goal: Patch
     """The goal circle (a ``Circle`` patch)."""
-    labels: list
+    labels: list[Text]
     """The ``Text`` artists "S" and "G"."""
 
 
-def _axes(ax):
+def _axes(ax: Axes | None) -> Axes:
     if ax is not None:
         return ax
     from matplotlib.figure import Figure  # a bare Figure: no pyplot, no GUI backend needed
@@ -64,7 +74,7 @@ def _axes(ax):
     return Figure(figsize=DEFAULT_FIGSIZE).add_subplot()
 
 
-def plot_map(world, ax=None):
+def plot_map(world: PolygonMap, ax: Axes | None = None) -> MapArtists:
     """Draw a :class:`~ptr_ompl.maps.polygon_map.PolygonMap`: free space, obstacles, start and goal.
 
     Parameters
@@ -112,12 +122,12 @@ def plot_map(world, ax=None):
     return MapArtists(free, obstacles, circles[0], circles[1], labels)
 
 
-def _points(points):
+def _points(points: ArrayLike | og.PathGeometric) -> NDArray[np.float64]:
     """An ``(n, 2)`` float array from points or an ``og.PathGeometric``; raise on anything else."""
     if hasattr(points, "getStates"):
         from .adapters import path_to_array  # OMPL only when an OMPL path is given
 
-        points = path_to_array(points)
+        points = path_to_array(cast("og.PathGeometric", points))
     try:
         xy = np.asarray(points, dtype=float)
     except (TypeError, ValueError):
@@ -129,7 +139,8 @@ def _points(points):
     return xy
 
 
-def plot_path(points, ax=None, *, label=None, **style):
+def plot_path(points: ArrayLike | og.PathGeometric, ax: Axes | None = None, *, label: str | None = None,
+              **style: Any) -> Line2D:
     """Draw a path as a polyline with a marker at every waypoint.
 
     Parameters
@@ -156,13 +167,15 @@ def plot_path(points, ax=None, *, label=None, **style):
     """
     xy = _points(points)
     ax = _axes(ax)
-    options = {"linewidth": 1.6, "marker": "o", "markersize": 3.0, "zorder": 3}
+    options: dict[str, Any] = {"linewidth": 1.6, "marker": "o", "markersize": 3.0, "zorder": 3}
     options.update(style)
     (line,) = ax.plot(xy[:, 0], xy[:, 1], label=label, **options)
     return line
 
 
-def save_map_figure(world, filename, *, paths=None, title=None):
+def save_map_figure(world: PolygonMap, filename: str | os.PathLike[str], *,
+                    paths: Mapping[str, ArrayLike | og.PathGeometric] | None = None,
+                    title: str | None = None) -> Path:
     """Write a picture of ``world`` (and optionally some paths over it) to an image file.
 
     Parameters
@@ -201,7 +214,7 @@ def save_map_figure(world, filename, *, paths=None, title=None):
     return filename
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     """Write ``<out>/<map>.png`` for bundled maps; the command behind ``docs/figures``."""
     names = bundled_map_names()
     parser = argparse.ArgumentParser(prog="python -m ptr_ompl.plotting",
