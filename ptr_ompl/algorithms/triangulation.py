@@ -20,6 +20,8 @@ from fractions import Fraction
 import numpy as np
 import shapely
 
+from .world import PolygonWorld
+
 __all__ = ["orient", "orient_exact", "Triangulation", "triangulation_of"]
 
 # Shewchuk's bound on the rounding error of the floating-point 2-D orientation
@@ -161,10 +163,10 @@ class Triangulation:
         return self.xy[tri[(k + 1) % 3]], self.xy[tri[k]]
 
 
-_CACHE = weakref.WeakKeyDictionary()
+_CACHE: weakref.WeakKeyDictionary[PolygonWorld, Triangulation] = weakref.WeakKeyDictionary()
 
 
-def triangulation_of(world):
+def triangulation_of(world: PolygonWorld) -> Triangulation:
     """The (cached) triangulation of ``world``'s free region."""
     tri = _CACHE.get(world)
     if tri is None:
