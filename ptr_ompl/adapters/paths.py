@@ -42,6 +42,27 @@ def _check_dimension(si, path):
     return values
 
 
+def _check_value_count(si, path):
+    """PathError unless the path's own space prints as many values a state as ``si``'s space does.
+
+    The one check that runs before ``si`` touches a foreign state: a compound
+    of 4 SO(2) angles given to a compound of 5 has the same state type, and
+    ``si.distance`` on it reads past the state (the interpreter died, exit
+    139). Spaces that were never set up print nothing and pass.
+    """
+    values = _printed_dimension(path)
+    if not values:
+        return
+    own = og.PathGeometric(si)
+    own.append(si.allocState())         # its values are never read, only counted
+    expected = _printed_dimension(own)
+    if values != expected:
+        raise PathError(
+            f"the path's states have {values} value(s), but this post-processor's space "
+            f"{si.getStateSpace().getName()} has {expected}: the path must come from the same SpaceInformation"
+        )
+
+
 def _check_type(si, state, i):
     reference = type(si.allocState())
     if type(state) is not reference:
@@ -63,13 +84,17 @@ def check_path_states(si, path):
     """Raise :class:`PathError` unless every state of ``path`` belongs to ``si``'s space and is finite.
 
     A state from another kind of space (an SE(2) path given to an R^2
-    post-processor, say) is detected by its type, a RealVector path of another
-    dimension by what its own space prints (or, where that space was never set
-    up, by its length measured both ways); NaN and infinite values by
+    post-processor, say) is detected by its type, a path of another dimension
+    (R^n, or a compound of another number of angles) by how many values its own
+    space prints (or, where that space was never set up, by its length
+    measured both ways); NaN and infinite values by
     ``si.distance(s, s)``, which is NaN for them in every OMPL space.
     """
-    if path.getStateCount() and isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
-        _check_dimension(si, path)
+    if path.getStateCount():
+        if isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
+            _check_dimension(si, path)
+        else:
+            _check_value_count(si, path)
     states = path.getStates()
     length = 0.0
     for i, state in enumerate(states):
