@@ -300,16 +300,16 @@ def slab_world(rng, dim, *, max_balls=4):
             return world, points
 
 
-# -- OMPL paths of any space (RealVector or SE(2)) as rows of floats -------------------------------------------
+# -- OMPL paths of any space as rows of floats ------------------------------------------------------------------
 
 def path_rows(si, path):
-    """A path on ``si``: its states as an ``(n, d)`` float array: the coordinates, or (x, y, yaw) for SE(2) states."""
+    """A path on ``si``: its states as an ``(n, d)`` float array, each row what
+    :func:`ptr_ompl.adapters.spaces.state_reader` reads (coordinates; (x, y, yaw) for SE(2); ...)."""
+    from ptr_ompl.adapters.spaces import state_reader
+
+    read = state_reader(si.getStateSpace())
     states = path.getStates()
-    if states and hasattr(states[0], "getYaw"):
-        rows = [(s.getX(), s.getY(), s.getYaw()) for s in states]
-    else:
-        dim = si.getStateDimension()
-        rows = [tuple(s[k] for k in range(dim)) for s in states]
+    rows = [read(s) for s in states]
     del states
     return np.array(rows, dtype=float).reshape(len(rows), -1)
 
@@ -318,15 +318,13 @@ def path_of_rows(si, rows):
     """A new ``og.PathGeometric`` on ``si`` through ``rows`` (see :func:`path_rows`)."""
     from ompl import geometric as og
 
+    from ptr_ompl.adapters.spaces import state_writer
+
+    write = state_writer(si.getStateSpace())
     path = og.PathGeometric(si)
     state = si.allocState()
-    for row in np.asarray(rows, dtype=float):
-        if hasattr(state, "setYaw"):
-            state.setXY(float(row[0]), float(row[1]))
-            state.setYaw(float(row[2]))
-        else:
-            for k, value in enumerate(row):
-                state[k] = float(value)
+    for row in np.asarray(rows, dtype=float).tolist():
+        write(state, row)
         path.append(state)            # append clones the state
     return path
 
@@ -371,3 +369,170 @@ def rrt_path(world, seed, time_limit=5.0):
     ss.solve(time_limit)
     assert ss.haveExactSolutionPath()
     return ss
+
+
+# -- The properties every post-processor promises on any si (test_si_properties, test_spaces_properties) -----
+
+POLYGON_ONLY = {"HomotopicShortestPath"}    # computed on the polygon map itself: refuses any other si
+LENGTH_TOLERANCE = 1e-9     # relative: the lengths are sums of the same si.distance calls
+
+# What a refusal may name, and whether the space truly lacks it (its own answers). "symmetric" alone
+# stands for either symmetry; "metric" must be a word of its own ("symmetric" contains it).
+_PROPERTIES = (
+    (r"hasSymmetricDistance|symmetric distance", lambda sp: not sp.hasSymmetricDistance()),
+    (r"hasSymmetricInterpolate|symmetric interpolat", lambda sp: not sp.hasSymmetricInterpolate()),
+    (r"isMetricSpace|\bmetric\b|triangle inequality", lambda sp: not sp.isMetricSpace()),
+    (r"\bsymmetric\b|\basymmetric\b",
+     lambda sp: not (sp.hasSymmetricDistance() and sp.hasSymmetricInterpolate())),
+)
+
+
+class Case:
+    """An ``si``, what keeps it alive, and a valid input path on it as rows (:func:`path_rows`)."""
+
+    def __init__(self, kind, si, rows, owner=None):
+        self.kind, self.si, self.rows, self.owner = kind, si, np.asarray(rows, dtype=float), owner
+        # the bench's --checker si counts the checkMotion calls its Python motion validator answers
+        self.validator = getattr(owner, "validator", None)
+
+    def straight_free(self):
+        """Whether ``si`` lets the start go straight to the goal (a 2-state path is then the answer)."""
+        path = path_of_rows(self.si, self.rows[[0, -1]])
+        free = path_valid(self.si, path)
+        del path
+        return free
+
+    def __repr__(self):
+        return f"Case({self.kind}, {len(self.rows)} states from {self.rows[0].tolist()} to {self.rows[-1].tolist()})"
+
+
+def check_refusal(case, name, error):
+    """A StateSpaceError from ``name`` is a promise kept only if it names a property ``case``'s space lacks."""
+    import re
+
+    space = case.si.getStateSpace()
+    message = str(error)
+    named = [pattern for pattern, lacks in _PROPERTIES if re.search(pattern, message)]
+    assert named, f"{name} refused {case.kind} without naming a property of the space: {message!r}"
+    assert any(lacks(space) for pattern, lacks in _PROPERTIES if pattern in named), (
+        f"{name} refused {case.kind} for a property the space has: {message!r}")
+
+
+def check_post_processor(case, name):
+    """Run ``name`` on a copy of the case's path, then on its own result, asserting the properties each time.
+
+    The second call is where "nothing changed" answers come from (PTR's result
+    is a fixpoint), so ``rewire()``'s return value is tested both ways. A
+    post-processor may refuse the space (StateSpaceError, when built or in
+    ``rewire`` before touching the path) if it names a property the space
+    lacks (:func:`check_refusal`). Returns the first result's rows (None for
+    a refusal or a polygon-only post-processor).
+    """
+    import pytest
+
+    from ptr_ompl import POST_PROCESSORS, StateSpaceError
+
+    cls = POST_PROCESSORS[name]
+    if name in POLYGON_ONLY:
+        with pytest.raises(StateSpaceError, match="PolygonMap"):      # the message names what it needs
+            cls(case.si)
+        return None
+    try:
+        processor = cls(case.si)
+    except StateSpaceError as error:
+        check_refusal(case, name, error)
+        return None
+    assert processor.world is None, f"{name}: took the polygon fast path on {case.kind}"
+    after = check_rewire(case, name, processor, case.rows)
+    if after is not None:
+        check_rewire(case, name, processor, after)
+    return after
+
+
+def check_rewire(case, name, processor, before):
+    """One ``processor.rewire`` on a path through ``before`` (rows): the properties; the result's rows
+    (None when it refused the space, leaving the path as it was)."""
+    from ptr_ompl import StateSpaceError
+
+    si = case.si
+    path = path_of_rows(si, before)
+    length = path.length()
+    checks = case.validator.checks if case.validator is not None else None
+    try:
+        changed = processor.rewire(path)
+    except StateSpaceError as error:
+        check_refusal(case, name, error)
+        untouched = path_rows(si, path)
+        assert untouched.shape == before.shape and np.array_equal(untouched, before), (
+            f"{name} refused {case.kind} after changing the path")
+        return None
+    if checks is not None:
+        assert case.validator.checks > checks, f"{name} never asked si.checkMotion on {case.kind}"
+    after = path_rows(si, path)
+    states = path.getStates()
+    bad_state = next((i for i, s in enumerate(states) if not si.isValid(s)), None)
+    bad_motion = next((i for i in range(len(states) - 1) if not si.checkMotion(states[i], states[i + 1])), None)
+    del states
+    assert bad_state is None, f"{name} left state {bad_state} {after[bad_state].tolist()} invalid on {case.kind}"
+    assert bad_motion is None, (f"{name} left motion {bad_motion} -> {bad_motion + 1} "
+                                f"{after[bad_motion].tolist()} -> {after[bad_motion + 1].tolist()} "
+                                f"invalid under {case.kind}'s si.checkMotion")
+    assert path.length() <= length * (1 + LENGTH_TOLERANCE), (
+        f"{name} lengthened {length!r} to {path.length()!r} on {case.kind}")
+    # bit for bit: == on the floats (yaw included for SE(2)), not approx
+    assert after[0].tolist() == before[0].tolist(), f"{name} moved the start on {case.kind}"
+    assert after[-1].tolist() == before[-1].tolist(), f"{name} moved the goal on {case.kind}"
+    same = after.shape == before.shape and np.array_equal(after, before)
+    assert changed is (not same), (f"{name}.rewire() returned {changed} but the path "
+                                   f"{'did not change' if same else 'changed'} on {case.kind}")
+    return after
+
+
+def seeded(build):
+    """A strategy of ``build(rng)`` over numpy generators seeded by hypothesis."""
+    return st.integers(0, 2**32 - 1).map(lambda seed: build(np.random.default_rng(seed)))
+
+
+def check_every_post_processor(case):
+    """:func:`check_post_processor` for every registered post-processor on ``case`` (a valid input path);
+    where si forbids the straight start-goal motion, no result may be that motion. Every post-processor
+    runs before the test fails, and the failure lists each one's broken promise."""
+    from ptr_ompl import POST_PROCESSORS
+    from ptr_ompl.adapters import polygon_validator_of
+
+    si = case.si
+    assert polygon_validator_of(si) is None                 # the polygon fast path is off for every processor
+    assert path_valid(si, path_of_rows(si, case.rows)), "the generated input must be valid under its own si"
+    blocked = not case.straight_free()
+    broken = []
+    for name in sorted(POST_PROCESSORS):
+        try:
+            after = check_post_processor(case, name)
+            if after is not None and blocked:
+                assert len(after) > 2, f"{name} went straight where {case.kind}'s checker forbids it"
+        except Exception as error:  # noqa: BLE001 (an assertion here, or anything a post-processor raised)
+            message = str(error).split("\n")[0]
+            mine = isinstance(error, AssertionError) and message.startswith(name)
+            broken.append(message if mine else f"{name} raised {type(error).__name__}: {message}")
+    assert not broken, f"{len(broken)} post-processor(s) broke a promise on {case!r}:\n" + "\n".join(broken)
+
+
+def blocked_count(cases):
+    """How many of ``cases`` have a path of > 2 states and a start-goal motion that their si forbids."""
+    return sum(len(c.rows) > 2 and not c.straight_free() for c in cases)
+
+
+def property_settings(examples):
+    """Hypothesis settings of the property tests on generated cases: ``examples`` draws, no shrinking (a
+    smaller seed is only another world, and each example costs a second or so), no deadline."""
+    from hypothesis import HealthCheck, Phase, settings
+
+    return settings(max_examples=examples, deadline=None, phases=[Phase.explicit, Phase.reuse, Phase.generate],
+                    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
+
+
+def check_hard(kind, cases):
+    """The properties say little where the answer is the straight start-goal motion: in at least
+    :data:`NONTRIVIAL_SHARE` of ``cases``, si itself must forbid that motion."""
+    blocked = blocked_count(cases)
+    assert blocked >= NONTRIVIAL_SHARE * len(cases), f"{kind}: the straight motion is forbidden in {blocked}/{len(cases)}"
