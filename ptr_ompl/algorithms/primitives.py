@@ -162,6 +162,40 @@ class Geometry:
             raise ValueError(f"connect_many returned {len(result)} results for {granted} segments")
         return result + [False] * (count - granted)
 
+    def reversed(self):
+        """The same geometry for the path read backwards: every test, point and length is the forward one.
+
+        In the reversed path a step ``x -> y`` is the path's own motion
+        ``y -> x``: ``can_connect(x, y)`` asks ``can_connect(y, x)``,
+        ``interpolate(x, y, t)`` is ``interpolate(y, x, 1 - t)`` and
+        ``distance(x, y)`` is ``distance(y, x)``. An algorithm that sweeps a
+        reversed path with it tests every motion in the path's direction,
+        also where ``a -> b`` and ``b -> a`` are different curves. The stats
+        and the budget are shared.
+        """
+        forward = self
+
+        def can_connect(a, b):
+            return forward._can_connect(b, a)
+
+        def interpolate(a, b, t):
+            return forward.interpolate(b, a, 1.0 - t)
+
+        def distance(a, b):
+            return forward.distance(b, a)
+
+        def connect_many(points, pairs):
+            return forward._connect_many(points, [(j, i) for i, j in pairs])
+
+        def interpolate_many(starts, ends, fractions):
+            return forward.interpolate_many(ends, starts, [1.0 - float(t) for t in fractions])
+
+        def distance_many(points, pairs):
+            return forward.distance_many(points, [(j, i) for i, j in pairs])
+
+        return Geometry(can_connect, interpolate, distance, connect_many, interpolate_many, distance_many,
+                        self.stats, self.budget)
+
     def lengths(self, path):
         return [float(d) for d in self.distance_many(path, [(i, i + 1) for i in range(len(path) - 1)])]
 

@@ -232,7 +232,8 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
                   connect_many=None, interpolate_many=None, distance_many=None, window=DEFAULT_WINDOW,
                   max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
                   tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
-                  dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, max_checks=None, max_time=None, stats=None):
+                  dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, max_checks=None, max_time=None, stats=None,
+                  symmetric=True):
     """Shorten a path by pulling its vertices toward the corners they bend around; return the new points.
 
     1. **Shortcut**: :func:`shortest_subsequence` over the input, every free
@@ -316,6 +317,13 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
     lazy : bool, keyword-only
         Shortest-subsequence steps test lazily with ``can_connect`` (same
         result, fewer tests; for slow segment tests).
+    symmetric : bool, keyword-only
+        ``can_connect(b, a)`` is ``can_connect(a, b)`` (default True, as for
+        segments in the plane). False: the backward sweeps go through
+        :meth:`~ptr_ompl.algorithms.primitives.Geometry.reversed`, so every
+        segment is tested in the path's direction (a space whose motion
+        ``b -> a`` is another curve than ``a -> b``, even where it claims a
+        symmetric interpolation: Reeds-Shepp's ties).
     max_checks : int or None, keyword-only
         Test at most this many segments (``can_connect`` calls plus the
         pairs of every ``connect_many`` batch; a batch is cut to what is
@@ -369,7 +377,7 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
             other, other_length = _shortcut_and_spread(candidate, geo, window, max_pairs, resolution, fraction, lazy)
             if other_length < length:
                 path, length = other, other_length
-    path = _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy)
+    path = _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy, symmetric)
     stats.stopped = budget.stopped
     return path
 
@@ -403,8 +411,14 @@ def _shortcut_and_spread(path, geo, window, max_pairs, resolution, fraction, laz
     return path, length
 
 
-def _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy):
-    """Step 4 of :func:`pull_vertices`: sweeps both ways until converged, then a last shortcut search; the path."""
+def _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_sweeps, lazy, symmetric=True):
+    """Step 4 of :func:`pull_vertices`: sweeps both ways until converged, then a last shortcut search; the path.
+
+    A backward sweep runs on the reversed path; unless ``symmetric``, with the
+    reversed geometry (:meth:`Geometry.reversed`), so that it tests every
+    motion in the path's direction.
+    """
+    backward_geo = geo if symmetric else geo.reversed()
     forward = True
     quiet = 0                                       # sweeps in a row that gained (next to) nothing
     sweeps = 0
@@ -412,7 +426,7 @@ def _sweeps(path, length, geo, max_pairs, resolution, fraction, tolerance, max_s
         sweeps += 1
         geo.stats.passes += 1
         candidate = list(path) if forward else path[::-1]
-        changes = _sweep(candidate, geo, resolution, fraction, geo.stats)
+        changes = _sweep(candidate, geo if forward else backward_geo, resolution, fraction, geo.stats)
         if not forward:
             candidate.reverse()
         forward = not forward

@@ -300,8 +300,10 @@ class VertexPulling(PathPostProcessor):
     def _process_states(self, states, stats):
         si = self.si
         # One motion check costs far more than a Python call here, so the shortcut steps test lazily.
+        # symmetric=False: OMPL's Reeds-Shepp space says its interpolation is symmetric, but where two
+        # curves tie a -> b and b -> a differ (tests/test_spaces_properties.py, draw 404): test forward only
         return pull_vertices(list(states), si.checkMotion, _space_interpolate(si), si.distance, lazy=True,
-                             stats=stats, **self._options())
+                             stats=stats, symmetric=False, **self._options())
 
 
 register_post_processor("MidpointInterpolation", MidpointInterpolation)
