@@ -25,7 +25,7 @@ def test_cli_parses_the_new_options():
     args = build_parser().parse_args(["bench", "--checker", "discrete", "--resolution", "0.005", "--robot", "6", "2",
                                       "--planner", "PRM", "--budget", "100", "300"])
     assert (args.checker, args.resolution, args.robot, args.planner, args.budget) == \
-        ("discrete", 0.005, [6.0, 2.0], "PRM", [100, 300])
+        ("discrete", 0.005, ["6", "2"], "PRM", [100, 300])
     args = build_parser().parse_args(["bench", "--budget"])
     assert args.budget == [] and args.checker is None and args.planner is None
 
@@ -92,7 +92,8 @@ def test_robot_refuses_an_exact_checker():
 def test_robot_runs_in_se2_and_keeps_start_and_goal():
     result = run_benchmark([wall_world()], trials=1, seed=1, methods=("PTR", "VertexPulling"),
                            robot=(6, 2), planner="RRTConnect", keep_paths=True, resolution=0.05)
-    assert result["config"]["robot"] == [6.0, 2.0] and result["config"]["checker"] == "discrete"
+    assert result["config"]["robot"] == "box 6 2" and result["config"]["checker"] == "discrete"
+    assert result["config"]["state_space"] == "SE2StateSpace (a 6 x 2 px box)"
     run = result["maps"]["wall"]["runs"][0]
     assert run["solved"]
     for name in ("PTR", "VertexPulling"):

@@ -38,9 +38,10 @@ def boxed_world():
 
 
 def geometry(run):
-    """Everything of a trial that must not depend on who ran it (no times)."""
-    methods = {name: {k: v for k, v in record.items() if k != "time_ms"} for name, record in run["methods"].items()}
-    rrt = {k: v for k, v in run["RRT"].items() if k != "time_ms"}
+    """Everything of a trial that must not depend on who ran it (no times: neither the method's nor the checker's)."""
+    clocks = ("time_ms", "checker_ms")
+    methods = {name: {k: v for k, v in record.items() if k not in clocks} for name, record in run["methods"].items()}
+    rrt = {k: v for k, v in run["RRT"].items() if k not in clocks}
     return run["paths"], run["raw_path_sha1"], rrt, methods, run["homotopic_length"]
 
 

@@ -186,7 +186,7 @@ def write_figures(result, directory):
     written = []
     for name, entry in result["maps"].items():
         run = _figure_trial(entry)
-        if run is not None and "map" in entry:
+        if run is not None and entry.get("map") is not None:
             world = PolygonMap.from_dict(entry["map"], source=name)
             written.append(save_paths_figure(world, run, directory / f"{name}_paths.png", name=name))
         written.append(save_scatter_figure(entry, directory / f"{name}_scatter.png", name=name, planner=planner))

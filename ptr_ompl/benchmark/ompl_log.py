@@ -94,16 +94,18 @@ def _run_row(run, record):
 
 
 def _planner_settings(config, name, method):
-    settings = [f"range = {config['map_steps'][name]:g} (where the planner has one)", "other parameters: OMPL defaults",
-                f"checker = {config.get('checker', 'exact')}"]
+    step = config.get("planner_ranges", config["map_steps"]).get(name)
+    settings = [f"range = {step:g} (where the planner has one)" if step is not None else "range = OMPL's default",
+                "other parameters: OMPL defaults", f"checker = {config.get('checker', 'exact')}"]
     if config.get("resolution") is not None:
         settings.append(f"resolution = {config['resolution']:g}")
     if config.get("robot"):
-        settings.append(f"robot = {config['robot'][0]:g} x {config['robot'][1]:g} box in SE(2)")
+        settings.append(f"robot = {config['robot']} in {config.get('state_space')}")
     if method is not None:
         settings.append(f"post_processor = {method}")
         if method == "ropeShortcutPath":
-            settings.append(f"delta = {config['rope_delta_px'][name]:g}")
+            delta = config["rope_delta_px"][name]
+            settings.append(f"delta = {delta:g}" if delta is not None else "delta = OMPL's default")
         if method == "simplify":
             settings.append(f"maxTime = {config['simplify_time']:g}")
     return settings
@@ -113,7 +115,7 @@ def _setup_text(name, entry, config):
     return "\n".join([
         f"map {name} ({config['map_files'].get(name) or 'built in Python'})",
         f"planner: {config['planner']}",
-        f"state space: {config.get('state_space', 'R^2')} over the map; checker {config.get('checker', 'exact')}"
+        f"state space: {config.get('state_space', 'R^2')}; checker {config.get('checker', 'exact')}"
         + (f" at resolution {config['resolution']:g}" if config.get("resolution") is not None else ""),
         f"seeding: {config['seeding']}",
         f"optimal length: {entry['optimal_length']!r}",

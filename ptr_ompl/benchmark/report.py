@@ -44,10 +44,11 @@ _HOMOTOPIC_TOLERANCE = 1e-9
 
 _CSV_FIELDS = ("map", "trial", "seed", "method", "solved", "length", "time_ms", "states", "checks",
                "valid", "time_ratio", "length_pct_rrt", "length_pct_optimal", "homotopic_gap_pct", "error",
-               "motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "skipped")
+               "motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "skipped",
+               "checker_ms", "cache_hits")
 
 
-_NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x")
+_NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "checker_ms", "cache_hits")
 
 
 def _mean(values):
@@ -67,6 +68,23 @@ def _numbers(records, ok, key):
     """``records[k][key]`` for k in ``ok`` as floats; None (not counted) and a missing key become NaN."""
     values = [records[k].get(key) for k in ok]
     return np.array([math.nan if v is None else float(v) for v in values], dtype=float)
+
+
+def _finite_mean(values):
+    """The mean of the recorded (finite) values; NaN when none is (a method without that counter)."""
+    return _mean(values[np.isfinite(values)])
+
+
+def _own_us_per_call(records, ok):
+    """Per trial, the method's own overhead per validity call in microseconds: (time - checker time) / calls.
+
+    NaN where the checker time was not recorded or the method made no validity call.
+    """
+    time_ms, checker_ms = _numbers(records, ok, "time_ms"), _numbers(records, ok, "checker_ms")
+    calls = _numbers(records, ok, "validity_calls")
+    with np.errstate(divide="ignore", invalid="ignore"):
+        own = 1000.0 * (time_ms - checker_ms) / calls
+    return np.where(calls > 0, own, math.nan)
 
 
 def _flag_mean(records, ok, key):
@@ -115,6 +133,9 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "below_homotopic_fraction": _mean((length[has_taut] < taut[has_taut] * (1.0 - _HOMOTOPIC_TOLERANCE))
                                           .astype(float)),
         "taut_trials": int(has_taut.sum()),
+        "checker_ms_median": _median(_numbers(records, ok, "checker_ms")),
+        "own_us_per_call_median": _median(_own_us_per_call(records, ok)),
+        "cache_hits_mean": _finite_mean(_numbers(records, ok, "cache_hits")),
     }
     inputs = [records[k]["input_checks"] for k in ok if "input_checks" in records[k]]
     if inputs:
@@ -270,7 +291,7 @@ def _percent(value):
 def _extended_table(entry, planner="RRT"):
     header = (f"{'method':28s}{'length':>9s}{'sd':>7s}{'%RRT':>7s}{'%opt':>7s}{'taut gap':>9s}{'<taut':>6s}"
               f"{'ms med':>9s}{'ms mean':>9s}{'xRRT':>8s}{'states':>8s}{'checks':>10s}{'chk/wp':>8s}"
-              f"{'valid':>7s}{'calls':>10s}{'own':>7s}{'10x':>6s}  vs PTR")
+              f"{'valid':>7s}{'calls':>10s}{'us/call':>9s}{'own':>7s}{'10x':>6s}  vs PTR")
     rows = [header, "-" * len(header)]
     ptr = entry["methods"].get("PTR")
     for name, s in entry["methods"].items():
@@ -289,6 +310,7 @@ def _extended_table(entry, planner="RRT"):
             f"{_fmt(s['time_ratio_median'], '8.3f')}{_fmt(s['states_mean'], '8.1f')}"
             f"{_fmt(s['checks_mean'], '10.1f')}{_fmt(s['checks_per_waypoint_mean'], '8.2f')}"
             f"{_fmt(100 * s['valid_fraction'], '6.0f')}%{_fmt(s.get('validity_calls_mean', math.nan), '10.1f')}"
+            f"{_fmt(s.get('own_us_per_call_median', math.nan), '9.2f')}"
             f" {_percent(s.get('valid_own_fraction', math.nan))}{_percent(s.get('collides_10x_fraction', math.nan))}"
             f"  {'' if name == 'RRT' else versus_ptr(s, ptr)}"
         )
@@ -350,8 +372,9 @@ _LEGEND = (
     "planning time; checks: motion checks spent (ptr_ompl's post-processors: including validating "
     "the input path; '-': not countable, OMPL's DiscreteMotionValidator keeps its count); chk/wp: checks "
     "per raw-path waypoint; valid: exact check of the result (with --robot: the footprint re-checked at "
-    "resolution / 100); calls: state-validity calls, counted inside the checker; own: valid under the "
-    "run's own checker; 10x: results that collide at resolution / 10 (--checker discrete)."
+    "resolution / 100); calls: state-validity calls, counted inside the checker; us/call: the method's own "
+    "overhead per validity call, median over trials of (its time - the time inside the validity checker) / its "
+    "calls, in microseconds; own: valid under the run's own checker; 10x: results that collide at resolution / 10 (--checker discrete)."
 )
 
 
@@ -367,7 +390,7 @@ def format_tables(result):
              "raster": f"one pixel lookup per state behind OMPL's discrete motion validator at resolution "
                        f"{config.get('resolution')}"}[checker]
     if config.get("robot"):
-        where = f"SE(2), a {config['robot'][0]:g} x {config['robot'][1]:g} box, " + where
+        where = f"robot {config['robot']}: {config.get('state_space')}, " + where
     blocks = [f"{head} + post-processors; {config['trials']} trials per map, "
               f"seed {config['seed']} (trial k: seed + k); rope delta {config['rope_delta']}; "
               f"simplify budget {config['simplify_time']:g} s; {where}"]

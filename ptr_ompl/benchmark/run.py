@@ -33,9 +33,11 @@ import time
 from pathlib import Path
 
 from .report import format_tables, summarize_budget, summarize_map, write_csv
-from .setups import CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot
+from .setups import (CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot,
+                     make_scene)
 from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
 from ..errors import ParameterError
+from ..robots import needs_map
 
 __all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json"]
 
@@ -101,6 +103,13 @@ def _load_worlds(maps):
 def _rope_delta(world, rope_delta):
     if rope_delta is None:
         return DEFAULT_ROPE_DELTA_PER_STEP * world.step
+    return _given_rope_delta(rope_delta)
+
+
+def _given_rope_delta(rope_delta):
+    """``--rope-delta`` checked; None (OMPL's default delta) where none is given."""
+    if rope_delta is None:
+        return None
     ok = isinstance(rope_delta, numbers.Real) and not isinstance(rope_delta, bool) and math.isfinite(rope_delta)
     if not ok or rope_delta <= 0:
         raise ParameterError(f"rope_delta {rope_delta!r} must be a finite length > 0 (map units)")
@@ -179,8 +188,10 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         image maps: their pixel grid, one lookup per state, behind OMPL's discrete validator.
     resolution : float or None, keyword-only
         OMPL's validity-checking resolution for ``discrete`` and ``raster`` (default 0.01, OMPL's own).
-    robot : (float, float) or None, keyword-only
-        Plan in SE(2) for a ``W x H`` box (footprint checked exactly, motions discretely).
+    robot : str, sequence of str, (float, float) or None, keyword-only
+        ``--robot``'s words: ``"box 20 10"`` (``(20, 10)`` is short for it), ``"car dubins 20"``, ... (the kinds
+        of :data:`ptr_ompl.robots.ROBOT_KINDS`): plan in the scene's space, states checked exactly by the
+        scene, motions by OMPL's discrete validator.
     planner : str or None, keyword-only
         An ``ompl.geometric`` planner name (default ``RRT``); range = the map's step where it has one.
     budget : sequence of int (or None: unlimited), True, or None, keyword-only
@@ -209,17 +220,23 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     resolution = check_resolution(resolution)
     planner = check_planner(planner)
     budgets = _budgets(budget)
-    worlds = _load_worlds(maps)
-    deltas = {name: _rope_delta(world, rope_delta) for name, world in worlds}
+    mapless = robot is not None and not needs_map(robot)
+    worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
+    # every scene is built here once, so a bad kind, argument or query fails before any trial runs
+    scenes = {name: make_scene(world, robot) for name, world in worlds}
+    in_map = {name: world is not None and (scenes[name] is None or getattr(scenes[name], "map_lengths", False))
+              for name, world in worlds}
+    deltas = {name: _rope_delta(world, rope_delta) if in_map[name] else _given_rope_delta(rope_delta)
+              for name, world in worlds}
     tasks = []
     for name, world in worlds:
-        data = world.to_dict()
-        if world.raster is not None:            # the pixel grid travels with the map (not in map files)
+        data = world.to_dict() if world is not None else None
+        if world is not None and world.raster is not None:      # the pixel grid travels with the map
             data["raster"] = world.raster.to_dict()
         key = hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()
         tasks += [TrialTask(name, data, key, k, seed + k, chosen, time_limit, deltas[name], simplify_time,
                             keep_paths, checker, resolution, robot, planner, budgets) for k in range(trials)]
-    optimal = {name: _optimal_length(world) for name, world in worlds}
+    optimal = {name: _optimal_length(world) if in_map[name] else math.nan for name, world in worlds}
     owned_shutdown = None
     if executor is None:
         executor, owned_shutdown = _make_executor(jobs, dask)
@@ -233,11 +250,12 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     result = {"config": _config(worlds, trials, seed, chosen, jobs, executor, time_limit, deltas,
                                 rope_delta, simplify_time, wall), "maps": {}}
     result["config"].update(_setup_config(checker, resolution, robot, planner, budgets, chosen))
+    result["config"].update(_robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps))
     for name, world in worlds:
         map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
         entry = summarize_map(map_runs, chosen, optimal[name])
-        entry["map"] = world.to_dict()
-        entry["units"] = world.units
+        entry["map"] = world.to_dict() if world is not None else None
+        entry["units"] = scenes[name].units if scenes[name] is not None else world.units
         entry["runs"] = map_runs
         if budgets:
             entry["budget"] = summarize_budget(map_runs)
@@ -259,16 +277,50 @@ def _setup_config(checker, resolution, robot, planner, budgets, methods):
     config = {
         "checker": checker,
         "resolution": resolution if checker in ("discrete", "raster") else None,
-        "robot": list(robot) if robot is not None else None,
+        "robot": " ".join(robot) if robot is not None else None,
         "planner": (f"ompl.geometric.{planner}, range = map step where it has one, until its first exact "
                     "solution or the time limit"),
         "planner_name": planner,
-        "state_space": "SE(2), a W x H box footprint" if robot is not None else "R^2",
+        "state_space": "R^2",
     }
     if budgets:
         config["budgets"] = ["none" if b is None else b for b in budgets]
         config["budget_methods"] = budget_methods(methods)
     return config
+
+
+def _robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps):
+    """What the robot changes in the run's description: its space, its range, and what does not apply."""
+    if robot is None:
+        return {}
+    scene = next(iter(scenes.values()))
+    ranges = {name: s.planner_range for name, s in scenes.items()}
+    fixed = [r for r in ranges.values() if r is not None]
+    range_text = ("OMPL's default (a fifth of the space's maximum extent)" if not fixed else
+                  "the map's step" if all(r == w.step for (_, w), r in zip(worlds, ranges.values()) if w) else
+                  "the scene's own")
+    not_applicable = []
+    if worlds[0][1] is None:
+        not_applicable.append(f"--maps (robot {scene.kind} brings its own world"
+                              + (f"; --maps {' '.join(map(str, maps))} was ignored)" if maps else ")"))
+    if not all(in_map.values()):
+        not_applicable.append("the map's optimum and taut string (a path's length here is not a length in the map): "
+                              "those columns are empty")
+        if rope_delta is None:
+            not_applicable.append("ropeShortcutPath's delta of half a map step: OMPL's default delta 1.0 "
+                                  "(in the space's distance) instead")
+    if not fixed:
+        not_applicable.append("the planner range of one map step: OMPL's default range instead")
+    return {
+        "robot_kind": scene.kind,
+        "state_space": scene.space_name,
+        "robot_units": scene.units,
+        "planner": (f"ompl.geometric.{planner}, range = {range_text} where it has one, until its "
+                    "first exact solution or the time limit"),
+        "planner_ranges": ranges,
+        "perturb_step": "perturbPath's stepSize = the planner's range (OMPL's simplify gives it none)",
+        "not_applicable": not_applicable,
+    }
 
 
 def _package_version(name):
@@ -284,11 +336,14 @@ def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, r
     from ..version import __version__
 
     rule = (f"{DEFAULT_ROPE_DELTA_PER_STEP:g} x map step" if rope_delta is None else f"{rope_delta:g}")
+    if all(delta is None for delta in deltas.values()):
+        rule = "OMPL's default (1.0 in the space's distance)"
+    present = [(name, world) for name, world in worlds if world is not None]
     return {
         "maps": [name for name, _ in worlds],
-        "map_files": {name: str(world.source) if world.source is not None else None for name, world in worlds},
-        "map_steps": {name: world.step for name, world in worlds},
-        "map_units": {name: world.units for name, world in worlds},
+        "map_files": {name: str(world.source) if world.source is not None else None for name, world in present},
+        "map_steps": {name: world.step for name, world in present},
+        "map_units": {name: world.units for name, world in present},
         "trials": trials,
         "seed": seed,
         "seeding": "trial k: ptr_ompl seed seed + k, i.e. ompl.util.RNG.setSeed(seed + k + 1) before the "
@@ -354,8 +409,10 @@ def add_arguments(parser):
     parser.add_argument("--resolution", type=float, default=None,
                         help=f"validity-checking resolution of --checker discrete (default {DEFAULT_RESOLUTION:g}, "
                         "OMPL's)")
-    parser.add_argument("--robot", nargs=2, type=float, metavar=("W", "H"), default=None,
-                        help="plan in SE(2) for a W x H box (footprint exact, motions by OMPL's discrete validator)")
+    parser.add_argument("--robot", nargs="+", metavar=("KIND", "ARGS"), default=None,
+                        help="plan for a robot: box W H (SE(2); W H alone is short for it), car dubins|reeds RADIUS "
+                        "(a car one map step long, turning radius in map units); states checked exactly, motions "
+                        "by OMPL's discrete validator")
     parser.add_argument("--planner", metavar="NAME", default=None,
                         help="an ompl.geometric planner (default RRT; RRTConnect, PRM, KPIECE1, BITstar, ...)")
     parser.add_argument("--budget", nargs="*", type=int, metavar="MAX_CHECKS", default=None,

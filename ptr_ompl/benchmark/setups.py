@@ -9,10 +9,13 @@
 * ``raster`` (image maps): the map's pixel grid, one lookup per state
   (:class:`~ptr_ompl.maps.raster.RasterGrid`), behind the same validator: what an OMPL user's
   script on an image runs today. The exact check then says how often a result clips a pixel.
-* a robot (``--robot W H``): SE(2) over the map, a ``W x H`` box centred at the state and rotated by
-  its yaw, checked exactly against the map's free region; motions by OMPL's discrete validator.
+* a robot (``--robot KIND [ARGS ...]``, a :class:`~ptr_ompl.robots.RobotScene`): the scene's space
+  and its exact state test (``box W H``: a box in SE(2); ``car dubins|reeds RADIUS``: a car on Dubins
+  or Reeds-Shepp curves; see :mod:`ptr_ompl.robots`), motions by OMPL's discrete validator at
+  ``resolution``.
 
-Every state-validity call is counted inside the checker; motion checks are counted where a Python
+Every state-validity call is counted inside the checker, and the seconds spent inside the test
+(``time.perf_counter`` around it); motion checks are counted where a Python
 validator makes them (``exact``, ``si``). OMPL's ``DiscreteMotionValidator`` keeps its counters out of
 Python's reach (OMPL-NOTES), so in ``discrete`` and robot runs the motion checks of the planner and of
 OMPL's simplifiers are ``None`` (ptr_ompl's post-processors count their own ``si.checkMotion`` calls).
@@ -22,17 +25,20 @@ Validity checks done *for the report* (``valid_own``, the re-checks) never count
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters.setup import map_bounds
+from ..adapters.spaces import state_reader, state_writer
 from ..errors import ParameterError
+from ..robots import make_robot, robot_args
 
 __all__ = ["CHECKERS", "DEFAULT_CHECKER", "DEFAULT_RESOLUTION", "DEFAULT_PLANNER", "RECHECK_FACTOR", "FINE_FACTOR",
            "planner_names", "check_checker", "check_planner", "check_robot", "check_resolution", "make_setup",
-           "make_planner", "solve"]
+           "make_scene", "planner_range", "make_planner", "solve"]
 
 CHECKERS = ("exact", "si", "discrete", "raster")
 # checkers whose motions OMPL's DiscreteMotionValidator tests (at --resolution)
@@ -41,7 +47,9 @@ DEFAULT_CHECKER = "exact"
 DEFAULT_RESOLUTION = 0.01       # OMPL's default validity-checking resolution (share of the space's maximum extent)
 DEFAULT_PLANNER = "RRT"
 RECHECK_FACTOR = 10             # collides_10x: the discrete results re-checked at resolution / 10
-FINE_FACTOR = 100               # a robot's "fine re-check": its footprint at resolution / 100
+FINE_FACTOR = 100               # a robot's "fine re-check": its state test at resolution / 100
+# OMPL's planners' default range: a fifth of the space's maximum extent (magic::MAX_MOTION_LENGTH_AS_SPACE_EXTENT_FRACTION)
+OMPL_RANGE_SHARE = 0.2
 
 
 def planner_names():
@@ -77,16 +85,12 @@ def check_checker(checker, robot):
 
 
 def check_robot(robot):
-    """``(W, H)`` as floats > 0, or None."""
-    if robot is None:
-        return None
-    try:
-        width, height = (float(v) for v in robot)
-    except (TypeError, ValueError):
-        raise ParameterError(f"robot {robot!r} must be two numbers W H") from None
-    if not (math.isfinite(width) and math.isfinite(height) and width > 0 and height > 0):
-        raise ParameterError(f"robot {robot!r}: W and H must be finite lengths > 0 (map units)")
-    return (width, height)
+    """``--robot``'s words as a tuple of strings (``("car", "dubins", "20")``; ``(W, H)`` is ``box W H``), or None.
+
+    The words are checked when the scene is built on each map (:func:`~ptr_ompl.robots.make_robot`).
+    """
+    words = robot_args(robot)
+    return None if words is None else tuple(words)
 
 
 def check_resolution(resolution):
@@ -100,16 +104,20 @@ def check_resolution(resolution):
 
 
 class CountingValidityChecker(ob.StateValidityChecker):
-    """A state test that counts its calls (OMPL's counters are not reachable from Python)."""
+    """A state test that counts its calls and the seconds spent inside it (OMPL's counters are out of reach)."""
 
     def __init__(self, si, test):
         super().__init__(si)
         self.test = test
         self.calls = 0
+        self.seconds = 0.0
 
-    def isValid(self, state):
+    def isValid(self, state, clock=time.perf_counter):
         self.calls += 1
-        return self.test(state)
+        start = clock()
+        valid = self.test(state)
+        self.seconds += clock() - start
+        return valid
 
 
 class ExactMotionValidator(ob.MotionValidator):
@@ -125,64 +133,45 @@ class ExactMotionValidator(ob.MotionValidator):
         return self.world.motion_free(s1[0], s1[1], s2[0], s2[1])
 
 
-def _footprint_test(world, robot):
-    """``test(x, y, yaw)``: the ``W x H`` box centred at (x, y), rotated by yaw, lies in the free region."""
-    import shapely
-
-    width, height = robot
-    corners = np.array([(-width / 2, -height / 2), (width / 2, -height / 2), (width / 2, height / 2),
-                        (-width / 2, height / 2)])
-    free = world.free_region
-    shapely.prepare(free)
-
-    def test(x, y, yaw):
-        c, s = math.cos(yaw), math.sin(yaw)
-        ring = corners @ np.array([[c, s], [-s, c]]) + (x, y)
-        return bool(free.covers(shapely.polygons(ring)))
-
-    return test
-
-
-def _space(world, robot):
-    space = ob.SE2StateSpace() if robot is not None else ob.RealVectorStateSpace(2)
+def _space(world, scene):
+    if scene is not None:
+        return scene.make_space()
+    space = ob.RealVectorStateSpace(2)
     space.setBounds(map_bounds(world))
     return space
 
 
-def _state_test(world, robot, mode=None):
+def _state_test(world, scene, mode=None):
     if mode == "raster":
         # one pixel per state, as OMPL's Point2DPlanning demo checks an image
         if world.raster is None:
             raise ParameterError(f"--checker raster needs an image map; {world.name or 'this map'} has no pixel grid")
         lookup = world.raster.is_free
         return lambda state: lookup(state[0], state[1])
-    if robot is None:
+    if scene is None:
         return lambda state: world.is_free((state[0], state[1]))
-    footprint = _footprint_test(world, robot)
-    return lambda state: footprint(state.getX(), state.getY(), state.getYaw())
+    return scene.make_state_test()
 
 
-def _set_state(state, row, robot):
-    if robot is None:
-        state[0], state[1] = float(row[0]), float(row[1])
-    else:
-        state.setXY(float(row[0]), float(row[1]))
-        state.setYaw(float(row[2]))
+def _set_xy(state, row):
+    state[0], state[1] = float(row[0]), float(row[1])
 
 
 class BenchSetup:
     """One trial's SimpleSetup and what the report needs from it.
 
-    ``checker.calls`` counts state-validity calls; ``validator.checks`` motion checks (``validator``
-    is None when OMPL's discrete validator checks motions: its count is not reachable).
+    ``checker.calls`` counts state-validity calls and ``checker.seconds`` the time inside the test;
+    ``validator.checks`` counts motion checks (``validator`` is None when OMPL's discrete validator
+    checks motions: its count is not reachable). ``scene`` is the robot (a
+    :class:`~ptr_ompl.robots.RobotScene`), None for the point robot in R^2.
     """
 
-    def __init__(self, world, checker, resolution, robot):
-        self.world, self.mode, self.resolution, self.robot = world, checker, resolution, robot
-        self.ss = og.SimpleSetup(_space(world, robot))
+    def __init__(self, world, checker, resolution, scene=None):
+        self.world, self.mode, self.resolution, self.scene = world, checker, resolution, scene
+        space = _space(world, scene)
+        self.ss = og.SimpleSetup(space)
         si = self.ss.getSpaceInformation()
-        test = _state_test(world, robot, checker)
-        self.checker = CountingValidityChecker(si, test)
+        self.checker = CountingValidityChecker(si, _state_test(world, scene, checker))
         self.ss.setStateValidityChecker(self.checker)
         self.validator = None
         if checker == "exact":
@@ -195,11 +184,22 @@ class BenchSetup:
             si.setMotionValidator(self.validator)
         else:
             si.setStateValidityCheckingResolution(resolution)
+        if scene is None:
+            self._write, self._read = _set_xy, None
+            rows = world.start, world.goal
+        else:
+            self._write, self._read = state_writer(space), state_reader(space)
+            rows = scene.start_goal()
         start, goal = si.allocState(), si.allocState()
-        _set_state(start, (*world.start, 0.0), robot)
-        _set_state(goal, (*world.goal, 0.0), robot)
+        self._write(start, rows[0])
+        self._write(goal, rows[1])
         self.ss.setStartAndGoalStates(start, goal)
         self._rechecks = {}
+
+    @property
+    def robot(self):
+        """The robot's kind (``"car dubins 20"``), None for the point robot."""
+        return None if self.scene is None else self.scene.kind
 
     @property
     def si(self):
@@ -210,31 +210,38 @@ class BenchSetup:
         return self.checker.calls, (self.validator.checks if self.validator is not None else None)
 
     def to_array(self, path):
-        """The path's states as an ``(n, 2)`` array (``(n, 3)``: x, y, yaw for a robot)."""
+        """The path's states as an ``(n, 2)`` array; a robot's as ``(n, dim)``, in ``state_reader`` order."""
         states = path.getStates()
-        if self.robot is None:
-            rows = [(s[0], s[1]) for s in states]
-        else:
-            rows = [(s.getX(), s.getY(), s.getYaw()) for s in states]
-        return np.array(rows, dtype=float).reshape(len(rows), 2 if self.robot is None else 3)
+        if self._read is None:
+            return np.array([(s[0], s[1]) for s in states], dtype=float).reshape(len(states), 2)
+        rows = [self._read(s) for s in states]
+        return np.array(rows, dtype=float).reshape(len(rows), len(rows[0]) if rows else 0)
+
+    def xy(self, rows):
+        """The ``(n, 2)`` points to draw for ``rows`` (the scene's ``tip_xy``; the point robot's own)."""
+        if self.scene is None:
+            return rows[:, :2]
+        tip = getattr(self.scene, "tip_xy", None)
+        return np.asarray(tip(rows), dtype=float) if tip is not None else rows[:, :2]
 
     def valid_own(self, path):
         """The path under the run's own checkers (``si.isValid``, ``si.checkMotion``); not counted as a cost."""
         si = self.si
-        saved = self.checker.calls, (self.validator.checks if self.validator is not None else 0)
+        saved = (self.checker.calls, self.checker.seconds,
+                 self.validator.checks if self.validator is not None else 0)
         try:
             states = path.getStates()
             ok = all(si.isValid(s) for s in states) and all(
                 si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
         finally:
-            self.checker.calls = saved[0]
+            self.checker.calls, self.checker.seconds = saved[0], saved[1]
             if self.validator is not None:
-                self.validator.checks = saved[1]
+                self.validator.checks = saved[2]
         return bool(ok)
 
     def valid_exact(self, rows):
         """The exact check: the polygon test of the segments; a robot's fine re-check (resolution / 100)."""
-        if self.robot is None:
+        if self.scene is None:
             return bool(self.world.path_free(rows[:, :2]))
         return self.recheck(rows, FINE_FACTOR)
 
@@ -249,32 +256,46 @@ class BenchSetup:
         si = self._rechecks.get(factor)
         if si is None:
             # the resolution lives in the space: a re-check needs its own space, not this setup's
-            si = ob.SpaceInformation(_space(self.world, self.robot))
-            si.setStateValidityChecker(_state_test(self.world, self.robot, self.mode))
+            si = ob.SpaceInformation(_space(self.world, self.scene))
+            si.setStateValidityChecker(_state_test(self.world, self.scene, self.mode))
             si.setStateValidityCheckingResolution(self.resolution / factor)
             si.setup()
             self._rechecks[factor] = si
+        write = _set_xy if self.scene is None else state_writer(si.getStateSpace())
         a, b = si.allocState(), si.allocState()
-        _set_state(a, rows[0], self.robot)
+        write(a, rows[0])
         if not si.isValid(a):
             return False
         for row in rows[1:]:
-            _set_state(b, row, self.robot)
+            write(b, row)
             if not si.checkMotion(a, b):
                 return False
             a, b = b, a
         return True
 
 
+def make_scene(world, robot):
+    """The :class:`~ptr_ompl.robots.RobotScene` of ``robot`` (``--robot``'s words) in ``world``; None for none."""
+    return None if robot is None else make_robot(world, list(robot))
+
+
 def make_setup(world, checker=DEFAULT_CHECKER, resolution=DEFAULT_RESOLUTION, robot=None):
-    """The :class:`BenchSetup` of one trial."""
-    return BenchSetup(world, checker, resolution, robot)
+    """The :class:`BenchSetup` of one trial (``robot``: ``--robot``'s words, or a RobotScene, or None)."""
+    scene = robot if robot is None or hasattr(robot, "make_space") else make_scene(world, check_robot(robot))
+    return BenchSetup(world, checker, resolution, scene)
+
+
+def planner_range(scene, world):
+    """The planner's range: the scene's (None: OMPL's default), the map's step for the point robot."""
+    if scene is not None:
+        return scene.planner_range
+    return world.step
 
 
 def make_planner(name, si, step):
-    """``og.<name>(si)``, with range ``step`` where the planner has one; stopping at its first exact solution."""
+    """``og.<name>(si)``, with range ``step`` where the planner has one (None: OMPL's default)."""
     planner = getattr(og, name)(si)
-    if hasattr(planner, "setRange"):
+    if step is not None and hasattr(planner, "setRange"):
         planner.setRange(step)
     if hasattr(planner, "setStopOnSolnImprovement"):       # BITstar: otherwise it only publishes at the time limit
         planner.setStopOnSolnImprovement(True)

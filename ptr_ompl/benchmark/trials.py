@@ -55,6 +55,7 @@ OMPL_METHODS = (
     "partialShortcutPath",
     "ropeShortcutPath",
     "smoothBSpline",
+    "perturbPath",
     "simplify",
     "simplifyMax",
 )
@@ -92,22 +93,23 @@ def method_seed(trial_seed, name):
 class TrialTask:
     """Everything one trial needs, picklable (the map travels as its dict, built once per process).
 
-    ``rope_delta`` is ``ropeShortcutPath``'s ``delta`` in map units;
+    ``map_data`` is None for a robot that brings its own world (``--maps`` does not apply);
+    ``rope_delta`` is ``ropeShortcutPath``'s ``delta`` in map units (None: OMPL's default);
     ``simplify_time`` the budget in seconds given to ``simplify(path, maxTime)``;
     ``keep_paths`` returns the waypoints of the raw path and of every result;
-    ``checker``, ``resolution``, ``robot`` and ``planner`` choose the set-up
+    ``checker``, ``resolution``, ``robot`` (``--robot``'s words) and ``planner`` choose the set-up
     (:mod:`ptr_ompl.benchmark.setups`); ``budgets`` the ``max_checks`` values of
     the budget sweep (None: unlimited; empty: no sweep).
     """
 
     map_name: str
-    map_data: dict
+    map_data: dict | None
     map_key: str
     index: int
     seed: int
     methods: tuple
     time_limit: float
-    rope_delta: float
+    rope_delta: float | None
     simplify_time: float
     keep_paths: bool = False
     checker: str = "exact"
@@ -118,6 +120,8 @@ class TrialTask:
 
 
 def _world(task):
+    if task.map_data is None:
+        return None
     world = _WORLD_CACHE.get(task.map_key)
     if world is None:
         from ..maps import PolygonMap
@@ -134,30 +138,50 @@ def _world(task):
     return world
 
 
-def _ompl_call(name, task):
+def perturb_step(setup, step):
+    """``perturbPath``'s ``stepSize``: the planner's range ``step``, or OMPL's default range where it is None.
+
+    OMPL 2.0.1's ``simplify`` never calls ``perturbPath`` (its disassembly calls partialShortcutPath,
+    findBetterGoal, smoothBSpline, checkAndRepair, reduceVertices and collapseCloseVertices), so OMPL
+    gives no step of its own; the planner's range (a fifth of the space's extent by OMPL's default)
+    is the step a planner of this space takes.
+    """
+    if step is not None:
+        return float(step)
+    from .setups import OMPL_RANGE_SHARE
+
+    return OMPL_RANGE_SHARE * setup.si.getMaximumExtent()
+
+
+def _ompl_call(name, task, setup, step):
     """``f(simplifier, path)`` running OMPL's method ``name`` with the benchmark's parameters."""
     if name == "ropeShortcutPath":
+        if task.rope_delta is None:             # OMPL's default delta (1.0 in the space's distance)
+            return lambda ps, path: ps.ropeShortcutPath(path)
         return lambda ps, path: ps.ropeShortcutPath(path, task.rope_delta)
     if name == "simplify":
         return lambda ps, path: ps.simplify(path, task.simplify_time)
+    if name == "perturbPath":
+        size = perturb_step(setup, step)
+        return lambda ps, path: ps.perturbPath(path, size)
     return lambda ps, path: getattr(ps, name)(path)
 
 
-def _run_method(setup, path, name, task, registry, options=None):
-    """Run post-processor ``name`` on ``path`` in place; ``(seconds, stats or None)``."""
+def _run_method(setup, path, name, task, registry, options=None, step=None):
+    """Run post-processor ``name`` on ``path`` in place; ``(seconds, stats or None, processor or None)``."""
     if name in OMPL_METHODS:
         simplifier = og.PathSimplifier(setup.si)
-        call = _ompl_call(name, task)
+        call = _ompl_call(name, task, setup, step)
         start = time.perf_counter()
         call(simplifier, path)
-        return time.perf_counter() - start, None
+        return time.perf_counter() - start, None, None
     processor = registry[name](setup.si, **(options or {}))
     start = time.perf_counter()
     processor.rewire(path)
-    return time.perf_counter() - start, processor.last_stats
+    return time.perf_counter() - start, processor.last_stats, processor
 
 
-def _measure(setup, raw, name, task, registry, trial_seed, options=None):
+def _measure(setup, raw, name, task, registry, trial_seed, options=None, step=None):
     """Run post-processor ``name`` on a copy of ``raw``; its record (and its waypoints)."""
     skip = _skip_reason(setup, name, registry)
     if skip:
@@ -165,7 +189,9 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None):
     seed_ompl(method_seed(trial_seed, name))
     path = og.PathGeometric(raw)            # the copy constructor clones every state
     calls_before, checks_before = setup.counts()
-    elapsed, stats = _run_method(setup, path, name, task, registry, options)
+    seconds_before = setup.checker.seconds
+    elapsed, stats, processor = _run_method(setup, path, name, task, registry, options, step)
+    checker_seconds = setup.checker.seconds - seconds_before
     calls_after, checks_after = setup.counts()
     if checks_before is not None:
         checks = checks_after - checks_before
@@ -178,9 +204,11 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None):
         checks = stats.checks + stats.input_checks if stats is not None else None
     rows = setup.to_array(path)
     exact = setup.valid_exact(rows)
+    dropin = getattr(processor, "dropin_stats", None)
     record = {
         "length": float(path.length()),
         "time_ms": 1000.0 * elapsed,
+        "checker_ms": 1000.0 * checker_seconds,
         "states": int(path.getStateCount()),
         "checks": checks,
         "motion_checks": checks,
@@ -189,11 +217,12 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None):
         "valid_own": setup.valid_own(path),
         "valid_exact": exact,
         "collides_10x": setup.collides_10x(rows),
+        "cache_hits": int(dropin.cache_hits) if dropin is not None else None,
     }
     if stats is not None:
         record["input_checks"] = int(stats.input_checks)
         record["budget_stopped"] = bool(stats.stopped)     # a max_checks / max_time budget cut the run
-    return record, rows[:, :2]
+    return record, setup.xy(rows)
 
 
 def _skip_reason(setup, name, registry):
@@ -230,20 +259,24 @@ def _taut_string_length(world, xy):
 def _run_trial(task):
     from ompl import util as ou
 
-    from .setups import make_planner, make_setup, solve
+    from .setups import BenchSetup, make_planner, make_scene, planner_range, solve
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     registry = _ptr_ompl_post_processors()
     world = _world(task)
+    scene = make_scene(world, task.robot)
     seed_ompl(task.seed)
-    setup = make_setup(world, task.checker, task.resolution, task.robot)
+    setup = BenchSetup(world, task.checker, task.resolution, scene)
     ss, si = setup.ss, setup.si
-    planner = make_planner(task.planner, si, world.step)
+    step = planner_range(scene, world)
+    planner = make_planner(task.planner, si, step)
     ss.setPlanner(planner)
     ss.setup()
     calls_before, checks_before = setup.counts()
+    seconds_before = setup.checker.seconds
     status = solve(ss, task.time_limit)
     calls_after, checks_after = setup.counts()
+    planner_checker_ms = 1000.0 * (setup.checker.seconds - seconds_before)
     graph = ob.PlannerData(si)
     planner.getPlannerData(graph)
     result = {
@@ -257,12 +290,13 @@ def _run_trial(task):
     }
     raw = ss.getSolutionPath() if ss.haveSolutionPath() else None
     raw_rows = setup.to_array(raw) if raw is not None else None
-    raw_xy = raw_rows[:, :2].copy() if raw is not None else None
+    raw_xy = setup.xy(raw_rows).copy() if raw is not None else None
     exact = bool(raw is not None and setup.valid_exact(raw_rows))
     checks = checks_after - checks_before if checks_before is not None else None
     result["RRT"] = {
         "length": float(raw.length()) if raw is not None else math.nan,
         "time_ms": 1000.0 * float(ss.getLastPlanComputationTime()),
+        "checker_ms": planner_checker_ms,
         "states": int(raw.getStateCount()) if raw is not None else 0,
         "checks": checks,
         "motion_checks": checks,
@@ -271,6 +305,7 @@ def _run_trial(task):
         "valid_own": bool(raw is not None and setup.valid_own(raw)),
         "valid_exact": exact,
         "collides_10x": setup.collides_10x(raw_rows) if raw is not None else None,
+        "cache_hits": None,
     }
     # A fingerprint of the raw path's exact coordinates: two runs of the benchmark made the
     # same paths iff their fingerprints agree (the JSON keeps no waypoints).
@@ -281,10 +316,12 @@ def _run_trial(task):
         if task.keep_paths:
             result["paths"] = paths
         return result
-    result["homotopic_length"] = _taut_string_length(world, raw_xy)
+    # the taut string and the optimum bound a path's length only where it is a length in the map
+    in_map = world is not None and (scene is None or getattr(scene, "map_lengths", False))
+    result["homotopic_length"] = _taut_string_length(world, raw_xy) if in_map else math.nan
     for name in task.methods:
         try:
-            record, xy = _measure(setup, raw, name, task, registry, task.seed)
+            record, xy = _measure(setup, raw, name, task, registry, task.seed, step=step)
         except Exception as exc:  # noqa: BLE001 - one broken method must not stop a sweep; it is reported
             record, xy = {"error": f"{type(exc).__name__}: {exc}"}, None
         result["methods"][name] = record

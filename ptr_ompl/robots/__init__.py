@@ -1,0 +1,17 @@
+"""Robots in a world, as OMPL sees them: a state space, an exact state test, a start and goal.
+
+The layer above the adapters and the maps, below the post-processors and the
+benchmark: ``ptr-ompl bench --robot KIND [ARGS ...]`` plans on these scenes.
+
+* :mod:`.base`: :class:`RobotScene`, the interface every scene implements.
+* :mod:`.planar`: ``box W H`` (SE(2)) and ``car dubins|reeds RADIUS`` over a polygon map.
+* :mod:`.footprint`: the exact footprint test of a box.
+* :mod:`.registry`: :data:`ROBOT_KINDS` and :func:`make_robot`.
+"""
+
+from .base import RobotScene
+from .planar import BoxRobot, CarRobot
+from .registry import MAPLESS_KINDS, ROBOT_KINDS, make_robot, needs_map, robot_args
+
+__all__ = ["RobotScene", "BoxRobot", "CarRobot", "ROBOT_KINDS", "MAPLESS_KINDS", "make_robot", "needs_map",
+           "robot_args"]

@@ -1,0 +1,63 @@
+"""The robot kinds ``--robot KIND [ARGS ...]`` knows, and :func:`make_robot`, which builds one."""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+
+from ..errors import ParameterError
+from .base import RobotScene
+from .planar import make_box, make_car
+
+__all__ = ["ROBOT_KINDS", "ROBOT_USAGE", "MAPLESS_KINDS", "make_robot", "robot_args", "needs_map"]
+
+
+# kind -> factory(world or None, the arguments after the kind) -> RobotScene
+ROBOT_KINDS: dict[str, Callable[..., RobotScene]] = {
+    "box": make_box,
+    "car": make_car,
+    # ---- more kinds go here (added when their branches are merged), with their import at the top:
+    # "arm": make_planar_arm,     # from .planar_arm import make_planar_arm   (branch planar-arm)
+    # "panda": <its factory>,     # from .panda import ...   (branch panda; no map: listed in MAPLESS_KINDS)
+}
+# how each kind is called, for error messages and --help
+ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda"}
+# kinds that bring their own world: --maps does not apply, the factory gets world None
+MAPLESS_KINDS = frozenset({"panda"})
+
+
+def robot_args(robot: str | Sequence | None) -> list[str] | None:
+    """``--robot``'s words as strings: ``"car dubins 20"`` or ``["car", "dubins", "20"]``.
+
+    Two numbers alone (``--robot 20 10``, or ``robot=(20, 10)`` from Python) are the short form of
+    ``box 20 10``.
+    """
+    if robot is None:
+        return None
+    words = robot.split() if isinstance(robot, str) else [f"{v:g}" if isinstance(v, (int, float)) and
+                                                          not isinstance(v, bool) else str(v) for v in robot]
+    if not words:
+        raise ParameterError("--robot needs a kind: " + ", ".join(ROBOT_USAGE[k] for k in ROBOT_KINDS))
+    try:
+        float(words[0])
+    except ValueError:
+        return words
+    return ["box", *words]
+
+
+def needs_map(words: Sequence[str]) -> bool:
+    """False for a kind that brings its own world (``--maps`` does not apply), True otherwise."""
+    return words[0] not in MAPLESS_KINDS
+
+
+def make_robot(world, args: Sequence[str]) -> RobotScene:
+    """The :class:`RobotScene` that ``--robot KIND [ARGS ...]`` names, in ``world`` (None for a mapless kind).
+
+    Raises :class:`~ptr_ompl.errors.ParameterError` (one line) for an unknown kind or bad arguments.
+    """
+    words = robot_args(args)
+    kind, rest = words[0], words[1:]
+    factory = ROBOT_KINDS.get(kind)
+    if factory is None:
+        raise ParameterError(f"unknown robot kind {kind!r}; choose from "
+                             + ", ".join(ROBOT_USAGE.get(k, k) for k in ROBOT_KINDS))
+    return factory(None if kind in MAPLESS_KINDS else world, rest)
