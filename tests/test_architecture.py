@@ -118,7 +118,7 @@ def test_no_module_is_much_over_500_lines(name):
 
 def test_import_ptr_ompl_stays_light():
     code = ("import sys, ptr_ompl; heavy = sorted(m for m in sys.modules if m.split('.')[0] in "
-            "('matplotlib', 'tqdm', 'dask', 'distributed') or m.startswith(('ptr_ompl.benchmark', "
+            "('matplotlib', 'tqdm', 'dask', 'distributed') or m.startswith(('ptr_ompl.benchmark', 'ptr_ompl.robots', "
             "'ptr_ompl.tools', 'ptr_ompl.plotting', 'ptr_ompl.cli'))); print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
     assert out.stdout.strip() == "[]"

@@ -65,7 +65,8 @@ def _robot_lines(config):
                 "own `simplify` never calls it, so OMPL gives it none."]
     lines = ["", f"Robot: `--robot {config['robot']}`; state space {config.get('state_space')}; states tested "
              "exactly by the scene, motions by OMPL's `DiscreteMotionValidator`; the exact check of a result is the "
-             f"scene's test re-run at resolution / 100. {config.get('perturb_step', '')}."]
+             f"scene's test re-run at resolution / 100. {config.get('perturb_step', '')}."
+             + (f" Here {config['length_bounds']}." if config.get("length_bounds") else "")]
     if config.get("not_applicable"):
         lines += ["", "What does not apply to this robot:", ""]
         lines += [f"* {item}" for item in config["not_applicable"]]

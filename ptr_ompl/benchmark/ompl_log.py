@@ -108,6 +108,9 @@ def _planner_settings(config, name, method):
             settings.append(f"delta = {delta:g}" if delta is not None else "delta = OMPL's default")
         if method == "simplify":
             settings.append(f"maxTime = {config['simplify_time']:g}")
+        if method == "perturbPath":
+            settings.append(f"stepSize = the planner's range ({step:g})" if step is not None else
+                            "stepSize = OMPL's default range (a fifth of the space's maximum extent)")
     return settings
 
 

@@ -371,8 +371,8 @@ _LEGEND = (
     "ms: the method's own time (RRT: planning time); xRRT: median over trials of time / that trial's "
     "planning time; checks: motion checks spent (ptr_ompl's post-processors: including validating "
     "the input path; '-': not countable, OMPL's DiscreteMotionValidator keeps its count); chk/wp: checks "
-    "per raw-path waypoint; valid: exact check of the result (with --robot: the footprint re-checked at "
-    "resolution / 100); calls: state-validity calls, counted inside the checker; us/call: the method's own "
+    "per raw-path waypoint; valid: exact check of the result (with --robot: the robot's state test re-checked "
+    "at resolution / 100); calls: state-validity calls, counted inside the checker; us/call: the method's own "
     "overhead per validity call, median over trials of (its time - the time inside the validity checker) / its "
     "calls, in microseconds; own: valid under the run's own checker; 10x: results that collide at resolution / 10 (--checker discrete)."
 )
@@ -382,8 +382,10 @@ def format_tables(result):
     """Every map's tables and targets line, and a legend, as one text block."""
     config = result["config"]
     planner = config.get("planner_name", "RRT")
-    head = ("RRT (range = map step, default goal bias)" if planner == "RRT" else
-            f"{planner} (range = map step where it has one, first exact solution)")
+    ranges = config.get("planner_ranges")
+    step = ("map step" if not ranges or any(r is not None for r in ranges.values()) else "OMPL's default")
+    head = (f"RRT (range = {step}, default goal bias)" if planner == "RRT" else
+            f"{planner} (range = {step} where it has one, first exact solution)")
     checker = config.get("checker", "exact")
     where = {"exact": "exact checkers", "si": "exact checkers behind si.checkMotion (no fast path)",
              "discrete": f"OMPL's discrete motion validator at resolution {config.get('resolution')}",

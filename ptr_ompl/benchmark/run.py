@@ -34,7 +34,7 @@ from pathlib import Path
 
 from .report import format_tables, summarize_budget, summarize_map, write_csv
 from .setups import (CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot,
-                     make_scene)
+                     make_scene, robot_config)
 from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
 from ..errors import ParameterError
 from ..robots import needs_map
@@ -250,7 +250,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     result = {"config": _config(worlds, trials, seed, chosen, jobs, executor, time_limit, deltas,
                                 rope_delta, simplify_time, wall), "maps": {}}
     result["config"].update(_setup_config(checker, resolution, robot, planner, budgets, chosen))
-    result["config"].update(_robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps))
+    result["config"].update(robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps))
     for name, world in worlds:
         map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
         entry = summarize_map(map_runs, chosen, optimal[name])
@@ -287,40 +287,6 @@ def _setup_config(checker, resolution, robot, planner, budgets, methods):
         config["budgets"] = ["none" if b is None else b for b in budgets]
         config["budget_methods"] = budget_methods(methods)
     return config
-
-
-def _robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps):
-    """What the robot changes in the run's description: its space, its range, and what does not apply."""
-    if robot is None:
-        return {}
-    scene = next(iter(scenes.values()))
-    ranges = {name: s.planner_range for name, s in scenes.items()}
-    fixed = [r for r in ranges.values() if r is not None]
-    range_text = ("OMPL's default (a fifth of the space's maximum extent)" if not fixed else
-                  "the map's step" if all(r == w.step for (_, w), r in zip(worlds, ranges.values()) if w) else
-                  "the scene's own")
-    not_applicable = []
-    if worlds[0][1] is None:
-        not_applicable.append(f"--maps (robot {scene.kind} brings its own world"
-                              + (f"; --maps {' '.join(map(str, maps))} was ignored)" if maps else ")"))
-    if not all(in_map.values()):
-        not_applicable.append("the map's optimum and taut string (a path's length here is not a length in the map): "
-                              "those columns are empty")
-        if rope_delta is None:
-            not_applicable.append("ropeShortcutPath's delta of half a map step: OMPL's default delta 1.0 "
-                                  "(in the space's distance) instead")
-    if not fixed:
-        not_applicable.append("the planner range of one map step: OMPL's default range instead")
-    return {
-        "robot_kind": scene.kind,
-        "state_space": scene.space_name,
-        "robot_units": scene.units,
-        "planner": (f"ompl.geometric.{planner}, range = {range_text} where it has one, until its "
-                    "first exact solution or the time limit"),
-        "planner_ranges": ranges,
-        "perturb_step": "perturbPath's stepSize = the planner's range (OMPL's simplify gives it none)",
-        "not_applicable": not_applicable,
-    }
 
 
 def _package_version(name):

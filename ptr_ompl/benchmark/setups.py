@@ -38,7 +38,7 @@ from ..robots import make_robot, robot_args
 
 __all__ = ["CHECKERS", "DEFAULT_CHECKER", "DEFAULT_RESOLUTION", "DEFAULT_PLANNER", "RECHECK_FACTOR", "FINE_FACTOR",
            "planner_names", "check_checker", "check_planner", "check_robot", "check_resolution", "make_setup",
-           "make_scene", "planner_range", "make_planner", "solve"]
+           "make_scene", "planner_range", "robot_config", "make_planner", "solve"]
 
 CHECKERS = ("exact", "si", "discrete", "raster")
 # checkers whose motions OMPL's DiscreteMotionValidator tests (at --resolution)
@@ -290,6 +290,48 @@ def planner_range(scene, world):
     if scene is not None:
         return scene.planner_range
     return world.step
+
+
+def robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps):
+    """The run's ``config`` entries a robot adds: its kind, space and ranges, and what does not apply to it.
+
+    ``worlds`` are the run's ``(name, world or None)``, ``scenes`` and ``in_map`` (lengths are map
+    lengths) by name; ``rope_delta`` and ``maps`` as given to :func:`~ptr_ompl.benchmark.run_benchmark`.
+    """
+    if robot is None:
+        return {}
+    scene = next(iter(scenes.values()))
+    ranges = {name: s.planner_range for name, s in scenes.items()}
+    fixed = [r for r in ranges.values() if r is not None]
+    range_text = ("OMPL's default (a fifth of the space's maximum extent)" if not fixed else
+                  "the map's step" if all(r == w.step for (_, w), r in zip(worlds, ranges.values()) if w) else
+                  "the scene's own")
+    not_applicable = []
+    if worlds[0][1] is None:
+        not_applicable.append(f"--maps (robot {scene.kind} brings its own world"
+                              + (f"; --maps {' '.join(map(str, maps))} was ignored)" if maps else ")"))
+    bounds = ("the map's optimum and taut string are a point robot's: the robot's centre stays in the free region, "
+              "so they bound the length of its path from below (the taut string within the raw path's homotopy "
+              "class)") if all(in_map.values()) else None
+    if not all(in_map.values()):
+        not_applicable.append("the map's optimum and taut string (a path's length here is not a length in the map): "
+                              "those columns are empty")
+        if rope_delta is None:
+            not_applicable.append("ropeShortcutPath's delta of half a map step: OMPL's default delta 1.0 "
+                                  "(in the space's distance) instead")
+    if not fixed:
+        not_applicable.append("the planner range of one map step: OMPL's default range instead")
+    return {
+        "robot_kind": scene.kind,
+        "state_space": scene.space_name,
+        "robot_units": scene.units,
+        "planner": (f"ompl.geometric.{planner}, range = {range_text} where it has one, until its "
+                    "first exact solution or the time limit"),
+        "planner_ranges": ranges,
+        "perturb_step": "perturbPath's stepSize = the planner's range (OMPL's simplify gives it none)",
+        "not_applicable": not_applicable,
+        "length_bounds": bounds,
+    }
 
 
 def make_planner(name, si, step):
