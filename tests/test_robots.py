@@ -9,7 +9,10 @@ from ompl import base as ob
 from ptr_ompl import ParameterError, load_map
 from ptr_ompl.adapters.spaces import state_writer
 from ptr_ompl.benchmark import run_benchmark
+from ptr_ompl.benchmark.figures import write_figures
 from ptr_ompl.benchmark.markdown import format_markdown
+from ptr_ompl.benchmark.ompl_log import format_ompl_log
+from ptr_ompl.benchmark.report import write_csv
 from ptr_ompl.benchmark.trials import OMPL_METHODS
 from ptr_ompl.cli import main
 from ptr_ompl.robots import ROBOT_KINDS, RobotScene, make_robot, registry
@@ -133,7 +136,7 @@ class DiscScene(RobotScene):
         return (0.1, 0.5), (0.9, 0.5)
 
 
-def test_a_scene_without_a_map_runs_and_its_page_says_what_does_not_apply(monkeypatch):
+def test_a_scene_without_a_map_runs_and_its_page_says_what_does_not_apply(monkeypatch, tmp_path):
     monkeypatch.setitem(ROBOT_KINDS, "disc", lambda world, args: DiscScene())
     monkeypatch.setattr(registry, "MAPLESS_KINDS", frozenset({"disc"}))
     result = run_benchmark(["map1"], trials=2, seed=0, methods=("PTR", "ropeShortcutPath", "perturbPath"),
@@ -149,3 +152,43 @@ def test_a_scene_without_a_map_runs_and_its_page_says_what_does_not_apply(monkey
     page = format_markdown(result, command="ptr-ompl bench --robot disc")
     assert "--maps (robot disc brings its own world; --maps map1 was ignored)" in page
     assert "OMPL's default range instead" in page and "taut string" in page
+    # every other output copes with a run that has no map
+    write_csv(result, tmp_path / "r.csv")
+    assert (tmp_path / "r.csv").read_text().count("\ndisc,") == 2 * 4            # trials x (RRT + 3 methods)
+    log = format_ompl_log("disc", entry, result["config"])
+    assert "robot disc in its own world (no map)" in log and "range = OMPL's default" in log
+    written = write_figures(result, tmp_path / "fig")
+    assert [p.name for p in written] == ["disc_scatter.png", "disc_calls.png"]
+
+
+@pytest.mark.parametrize("robot", ["box 20 10", "car dubins 20", "car reeds 20"])
+def test_the_batched_fine_recheck_agrees_with_ompls_discrete_validator(map1, robot):
+    from ptr_ompl.benchmark.setups import make_setup
+
+    setup = make_setup(map1, "discrete", 0.01, robot)
+    scene = setup.scene
+    assert scene.make_batch_test() is not None
+    # OMPL's own check, one state at a time, on a space of its own at resolution 0.01 / 10
+    si = ob.SpaceInformation(scene.make_space())
+    si.setStateValidityChecker(scene.make_state_test())
+    si.setStateValidityCheckingResolution(0.001)
+    si.setup()
+    write = state_writer(si.getStateSpace())
+
+    def ompl_verdict(rows):
+        a, b = si.allocState(), si.allocState()
+        write(a, rows[0])
+        ok = si.isValid(a)
+        for row in rows[1:]:
+            write(b, row)
+            ok = ok and si.checkMotion(a, b)
+            a, b = b, a
+        return bool(ok)
+
+    (x, y, _), goal = scene.start_goal()
+    paths = [np.array([(x, y, 0.0), (x + 10, y, 0.0)]), np.array([(x, y, 0.0), goal]),
+             np.array([(x, y, 0.0), (x + 20, y + 5, 0.8), (x + 40, y - 3, -0.4)]),
+             np.array([(x, y, 0.0), (x, y + 40, 1.5)])]
+    verdicts = [setup.recheck(rows, 10) for rows in paths]
+    assert verdicts == [ompl_verdict(rows) for rows in paths]
+    assert True in verdicts and False in verdicts

@@ -116,7 +116,8 @@ def _planner_settings(config, name, method):
 
 def _setup_text(name, entry, config):
     return "\n".join([
-        f"map {name} ({config['map_files'].get(name) or 'built in Python'})",
+        (f"robot {config['robot']} in its own world (no map)" if config.get("robot") and entry.get("map") is None
+         else f"map {name} ({config['map_files'].get(name) or 'built in Python'})"),
         f"planner: {config['planner']}",
         f"state space: {config.get('state_space', 'R^2')}; checker {config.get('checker', 'exact')}"
         + (f" at resolution {config['resolution']:g}" if config.get("resolution") is not None else ""),

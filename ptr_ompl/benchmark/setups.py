@@ -195,6 +195,14 @@ class BenchSetup:
         self._write(goal, rows[1])
         self.ss.setStartAndGoalStates(start, goal)
         self._rechecks = {}
+        self._batch = None
+
+    def _batch_test(self):
+        """The scene's vectorized state test (built once), None without a scene or without one."""
+        if self._batch is None and self.scene is not None:
+            make = getattr(self.scene, "make_batch_test", None)
+            self._batch = (make() if make is not None else None) or False
+        return self._batch or None
 
     @property
     def robot(self):
@@ -261,6 +269,9 @@ class BenchSetup:
             si.setStateValidityCheckingResolution(self.resolution / factor)
             si.setup()
             self._rechecks[factor] = si
+        batch = self._batch_test()
+        if batch is not None:
+            return bool(np.all(batch(_discrete_states(si, rows))))
         write = _set_xy if self.scene is None else state_writer(si.getStateSpace())
         a, b = si.allocState(), si.allocState()
         write(a, rows[0])
@@ -272,6 +283,29 @@ class BenchSetup:
                 return False
             a, b = b, a
         return True
+
+
+def _discrete_states(si, rows):
+    """The values of every state OMPL's ``DiscreteMotionValidator`` tests along ``rows`` in ``si``, as an array.
+
+    The first row (``si.isValid``), then for each segment ``a -> b`` its ``nd = validSegmentCount(a, b)``
+    states: ``b`` and ``interpolate(a, b, j / nd)`` for ``j = 1 .. nd - 1`` (the validator tests them in
+    another order and stops at the first invalid one; the verdict on the whole path is the same).
+    """
+    space = si.getStateSpace()
+    write, read = state_writer(space), state_reader(space)
+    a, b, out = si.allocState(), si.allocState(), si.allocState()
+    write(a, rows[0])
+    values = [read(a)]
+    for row in rows[1:]:
+        write(b, row)
+        nd = space.validSegmentCount(a, b)
+        for j in range(1, nd):
+            space.interpolate(a, b, j / nd, out)
+            values.append(read(out))
+        values.append(read(b))
+        a, b = b, a
+    return np.array(values, dtype=float)
 
 
 def make_scene(world, robot):

@@ -1,14 +1,15 @@
 """One benchmark trial, and running many of them on any ``concurrent.futures.Executor``.
 
 A trial plans once with a stock OMPL planner (``og.RRT`` unless ``--planner``; range = the
-map's step, OMPL's other defaults) on the set-up ``--checker`` / ``--robot`` choose
-(:mod:`ptr_ompl.benchmark.setups`; by default the map's exact checkers, as
+map's step or the robot scene's, OMPL's other defaults) on the set-up ``--checker`` /
+``--robot`` choose (:mod:`ptr_ompl.benchmark.setups`; by default the map's exact checkers, as
 :meth:`~ptr_ompl.maps.polygon_map.PolygonMap.simple_setup`) until its first exact solution,
 then hands every post-processor its own copy of that raw path and records, for each, the
-length, its own time, the state count, the motion checks it spent (None where OMPL's
-discrete validator keeps the count), the state-validity calls it caused, and whether the
-result is valid under the run's own checkers, under the exact check and (``discrete``) at
-ten times the resolution.
+length, its own time and the time spent inside the validity checker, the state count, the
+motion checks it spent (None where OMPL's discrete validator keeps the count), the
+state-validity calls it caused, ``TautDropIn``'s cache hits, and whether the result is valid
+under the run's own checkers, under the exact check and (``discrete``) at ten times the
+resolution.
 
 Reproducibility: OMPL draws every object's seed from one process-wide
 sequence, and :func:`~ptr_ompl.adapters.seed_ompl` restarts that
@@ -63,6 +64,7 @@ OMPL_METHODS = (
 _TRIAL_LOCK = threading.Lock()
 _WORLD_CACHE = {}
 _WORLD_CACHE_SIZE = 8
+_SCENE_CACHE = {}          # (map key, --robot's words) -> RobotScene: a scene may search its query (an arm's IK)
 
 
 def _ptr_ompl_post_processors():
@@ -151,6 +153,21 @@ def perturb_step(setup, step):
     from .setups import OMPL_RANGE_SHARE
 
     return OMPL_RANGE_SHARE * setup.si.getMaximumExtent()
+
+
+def _scene(task, world):
+    """The trial's robot scene (None for the point robot), built once per process for a map and a robot."""
+    from .setups import make_scene
+
+    if task.robot is None:
+        return None
+    key = (task.map_key, task.robot)
+    scene = _SCENE_CACHE.get(key)
+    if scene is None:
+        if len(_SCENE_CACHE) >= _WORLD_CACHE_SIZE:
+            _SCENE_CACHE.clear()
+        scene = _SCENE_CACHE[key] = make_scene(world, task.robot)
+    return scene
 
 
 def _ompl_call(name, task, setup, step):
@@ -259,12 +276,12 @@ def _taut_string_length(world, xy):
 def _run_trial(task):
     from ompl import util as ou
 
-    from .setups import BenchSetup, make_planner, make_scene, planner_range, solve
+    from .setups import BenchSetup, make_planner, planner_range, solve
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     registry = _ptr_ompl_post_processors()
     world = _world(task)
-    scene = make_scene(world, task.robot)
+    scene = _scene(task, world)
     seed_ompl(task.seed)
     setup = BenchSetup(world, task.checker, task.resolution, scene)
     ss, si = setup.ss, setup.si

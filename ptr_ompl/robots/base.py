@@ -56,6 +56,15 @@ class RobotScene(ABC):
     def start_goal(self) -> tuple[Sequence[float], Sequence[float]]:
         """Start and goal as values in :func:`~ptr_ompl.adapters.spaces.state_writer` order."""
 
+    def make_batch_test(self) -> Callable[[np.ndarray], np.ndarray] | None:
+        """Optional: the state test for ``(n, dim)`` rows of values at once (a bool array); None: none.
+
+        The bench's fine re-checks (``valid_exact``, ``collides_10x``) test tens of thousands of states
+        per path; where a scene offers this, they gather the states OMPL's discrete validator would test
+        and call it once, with the same answers as the state test one state at a time.
+        """
+        return None
+
     def tip_xy(self, rows: np.ndarray) -> np.ndarray:
         """``(n, 2)`` points to draw for ``(n, dim)`` rows of state values (here: the first two values)."""
         return np.asarray(rows, dtype=float)[:, :2]

@@ -18,7 +18,7 @@ from ompl import base as ob
 from ..adapters.setup import map_bounds
 from ..errors import ParameterError
 from .base import RobotScene
-from .footprint import box_footprint_test
+from .footprint import box_footprint_batch, box_footprint_test
 
 __all__ = ["BoxRobot", "CarRobot", "make_box", "make_car", "CAR_MODELS"]
 
@@ -63,6 +63,9 @@ class _PlanarRobot(RobotScene):
     def make_state_test(self):
         footprint = box_footprint_test(self.world, self.length, self.width)
         return lambda state: footprint(state.getX(), state.getY(), state.getYaw())
+
+    def make_batch_test(self):
+        return box_footprint_batch(self.world, self.length, self.width)
 
     def start_goal(self):
         return (*self.world.start, 0.0), (*self.world.goal, 0.0)
