@@ -13,7 +13,7 @@ The package is built in layers, each importing only the ones below it
 and plotting load only when imported.
 """
 
-from .errors import MapError, ParameterError, PathError, PtrOmplError, StateSpaceError
+from .errors import MapError, ParameterError, PathError, PtrOmplError, RobotError, StateSpaceError
 from .algorithms import (
     RewireStats,
     homotopic_shortest_path,
@@ -45,7 +45,7 @@ from .postprocessors import (  # importing the package registers every post-proc
 from .version import __version__  # noqa: F401  (ptr_ompl.__version__)
 
 __all__ = [
-    "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError",
+    "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError",
     "PolygonMap", "load_map", "bundled_map_names",
     "RewireStats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
     "PolygonValidityChecker", "PolygonMotionValidator", "make_simple_setup",

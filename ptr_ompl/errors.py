@@ -6,7 +6,7 @@ already catches ``ValueError`` keeps working. Messages name the offending
 value and the rule it broke.
 """
 
-__all__ = ["PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError"]
+__all__ = ["PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError"]
 
 
 class PtrOmplError(Exception):
@@ -27,3 +27,7 @@ class StateSpaceError(PtrOmplError, ValueError):
 
 class ParameterError(PtrOmplError, ValueError):
     """An option passed to a ptr_ompl function is out of its range (negative clearance, ...)."""
+
+
+class RobotError(PtrOmplError, ValueError):
+    """A robot scene cannot be built: a URDF file that is missing or unreadable, a start or goal configuration in collision."""

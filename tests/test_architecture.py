@@ -15,7 +15,7 @@ import ptr_ompl
 ROOT = Path(ptr_ompl.__file__).resolve().parent
 
 # Lowest first. A module may import its own layer and the ones below it.
-LAYERS = ["version", "errors", "algorithms", "maps", "adapters", "postprocessors", "plotting", "benchmark", "tools", "cli"]
+LAYERS = ["version", "errors", "algorithms", "maps", "adapters", "robots", "postprocessors", "plotting", "benchmark", "tools", "cli"]
 TOP = {"__init__", "__main__"}          # the package's own entry points may import any layer
 
 # The one upward import, on purpose: PolygonMap.simple_setup() builds an og.SimpleSetup with the
@@ -118,8 +118,8 @@ def test_no_module_is_much_over_500_lines(name):
 
 def test_import_ptr_ompl_stays_light():
     code = ("import sys, ptr_ompl; heavy = sorted(m for m in sys.modules if m.split('.')[0] in "
-            "('matplotlib', 'tqdm', 'dask', 'distributed') or m.startswith(('ptr_ompl.benchmark', "
-            "'ptr_ompl.tools', 'ptr_ompl.plotting', 'ptr_ompl.cli'))); print(heavy)")
+            "('matplotlib', 'tqdm', 'dask', 'distributed', 'pybullet') or m.startswith(('ptr_ompl.benchmark', "
+            "'ptr_ompl.tools', 'ptr_ompl.plotting', 'ptr_ompl.cli', 'ptr_ompl.robots'))); print(heavy)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120, check=True)
     assert out.stdout.strip() == "[]"
 

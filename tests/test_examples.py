@@ -14,6 +14,8 @@ import pytest
 
 from ptr_ompl import PolygonMap, bundled_map_names
 
+from known_noise import without_known_noise
+
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 TIMEOUT = 300  # seconds; the scripts take a few, the machine is shared
 LENGTH = r"length ([0-9.eE+-]+), (\d+) states"
@@ -143,3 +145,46 @@ def test_pixel_checker_refuses_a_start_on_an_occupied_pixel(tmp_path):
                              "--start", "10.5", "3", "--goal", "15", "3"], capture_output=True, text=True,
                             timeout=TIMEOUT)
     assert result.returncode == 2 and "start (10.5, 3) lies on an occupied pixel" in result.stderr
+
+
+ARM_ROW = re.compile(r"^(planner|OMPL simplifyMax|ptr_ompl PTR|ptr_ompl TautDropIn) +([0-9.]+) +(\d+) +([0-9.]+)  (True|False)$",
+                     re.MULTILINE)
+
+
+def arm_rows(*args):
+    result = run_example("arm_pybullet.py", *args)
+    assert without_known_noise(result.stderr) == "", result.stderr
+    rows = {name: (float(length), int(calls), float(seconds), fine == "True")
+            for name, length, calls, seconds, fine in ARM_ROW.findall(result.stdout)}
+    assert set(rows) == {"planner", "OMPL simplifyMax", "ptr_ompl PTR", "ptr_ompl TautDropIn"}, result.stdout
+    return result.stdout, rows
+
+
+@pytest.mark.parametrize("args", [(), ("--planner", "RRT", "--seed", "1")], ids=["RRTConnect", "RRT"])
+def test_arm_pybullet_shortens_one_path_three_ways(args):
+    stdout, rows = arm_rows(*args)
+    assert "panda.urdf: 7 joints" in stdout and ("RRT," if args else "RRTConnect,") in stdout
+    raw_length, raw_calls, _, _ = rows["planner"]
+    assert raw_calls > 0
+    for name in ("ptr_ompl PTR", "ptr_ompl TautDropIn"):
+        length, calls, _, _ = rows[name]
+        assert length <= raw_length + 1e-9 and calls > 0, stdout
+    # the straight motion from start to goal collides: no method may reach the straight line's length
+    assert rows["ptr_ompl TautDropIn"][0] < rows["ptr_ompl PTR"][0], stdout
+
+
+def test_arm_pybullet_names_a_missing_urdf_in_one_line(tmp_path):
+    missing = tmp_path / "arm.urdf"
+    result = subprocess.run([sys.executable, str(EXAMPLES / "arm_pybullet.py"), "--urdf", str(missing)],
+                            capture_output=True, text=True, timeout=TIMEOUT)
+    assert result.returncode == 2
+    lines = without_known_noise(result.stderr).splitlines()
+    assert len(lines) == 1 and str(missing) in lines[0] and "no such file" in lines[0], result.stderr
+
+
+def test_arm_pybullet_refuses_a_bad_seed_in_one_line():
+    result = subprocess.run([sys.executable, str(EXAMPLES / "arm_pybullet.py"), "--seed", "-1"],
+                            capture_output=True, text=True, timeout=TIMEOUT)
+    assert result.returncode == 2
+    assert without_known_noise(result.stderr).splitlines() == [
+        "arm_pybullet.py: error: seed -1 must be an integer in [0, 4294967294]"]
