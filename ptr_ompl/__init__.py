@@ -37,9 +37,11 @@ from .postprocessors import (  # importing the package registers every post-proc
     MidpointInterpolation,
     PathPostProcessor,
     PostTriangularRewiring,
+    SimplifyResult,
     TautDropIn,
     VertexPulling,
     register_post_processor,
+    simplify_solution,
 )
 
 from .version import __version__  # noqa: F401  (ptr_ompl.__version__)
@@ -54,4 +56,5 @@ __all__ = [
     "homotopic_shortest_path", "homotopic_shortest_path_length", "HomotopicShortestPath",
     "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "TautDropIn",
     "PathPostProcessor", "PostTriangularRewiring", "POST_PROCESSORS", "register_post_processor",
+    "simplify_solution", "SimplifyResult",
 ]

@@ -7,6 +7,7 @@
   :class:`BidirectionalInterpolation` and :class:`VertexPulling`.
 * :mod:`.taut_string`: :class:`HomotopicShortestPath`, the exact taut string.
 * :mod:`.dropin`: :class:`TautDropIn`, for any ``si`` behind OMPL's discrete motion validator.
+* :mod:`.solution`: :func:`simplify_solution`, one call in the place of ``ss.simplifySolution()``.
 
 Importing this package registers every one of them.
 """
@@ -16,7 +17,8 @@ from .ptr import PostTriangularRewiring
 from .interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
 from .taut_string import HomotopicShortestPath
 from .dropin import TautDropIn
+from .solution import SimplifyResult, simplify_solution
 
 __all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor", "PostTriangularRewiring",
            "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "HomotopicShortestPath",
-           "TautDropIn"]
+           "TautDropIn", "SimplifyResult", "simplify_solution"]

@@ -1,0 +1,131 @@
+""":func:`simplify_solution`: one call in the place of ``ss.simplifySolution()``, with a registered post-processor."""
+
+from __future__ import annotations
+
+import inspect
+import time
+from dataclasses import dataclass
+
+from ompl import geometric as og
+
+from ..adapters import polygon_validator_of
+from ..algorithms.options import check_budgets
+from ..errors import ParameterError, PathError
+from .base import POST_PROCESSORS
+
+__all__ = ["SimplifyResult", "simplify_solution", "default_method"]
+
+POLYGON_METHOD = "VertexPulling"     # the README's pick on a PolygonMap setup: exact segment tests
+GENERIC_METHOD = "TautDropIn"        # on any other si: only si.isValid, OMPL's motion validator's states
+
+
+@dataclass(frozen=True)
+class SimplifyResult:
+    """What :func:`simplify_solution` did to a setup's solution path.
+
+    ``method`` is the post-processor's name in :data:`POST_PROCESSORS`,
+    ``seconds`` its wall time, ``length_before``/``length_after`` the path's
+    length (``path.length()``) before and after, ``changed`` whether the path
+    changed. ``validity_calls`` counts the ``si.isValid`` calls the method made
+    (TautDropIn's ``dropin_stats.calls``: each checked state once, its cache
+    hits not counted); None for the other methods, which test motions through
+    ``si.checkMotion`` and whose validity calls happen inside OMPL's motion
+    validator, out of ptr_ompl's reach. ``motion_checks`` counts the motion
+    (segment) tests the method made, its input's validation included
+    (``last_stats.checks + last_stats.input_checks``; on a PolygonMap setup each
+    exact segment test counts one). ``stopped`` is ``"max_checks"`` or
+    ``"max_time"`` when a budget cut the run short, else ``""``.
+    """
+
+    method: str
+    seconds: float
+    length_before: float
+    length_after: float
+    changed: bool
+    validity_calls: int | None
+    motion_checks: int
+    stopped: str = ""
+
+
+def default_method(si):
+    """The post-processor :func:`simplify_solution` picks for ``si``: VertexPulling on a PolygonMap setup, else TautDropIn."""
+    return POLYGON_METHOD if polygon_validator_of(si) is not None else GENERIC_METHOD
+
+
+def _takes_budgets(cls):
+    parameters = inspect.signature(cls).parameters
+    return "max_checks" in parameters and "max_time" in parameters
+
+
+def simplify_solution(ss, *, method=None, max_time=None, max_checks=None):
+    """Shorten ``ss``'s solution path in place with a ptr_ompl post-processor, as ``ss.simplifySolution()`` does with OMPL's.
+
+    Parameters
+    ----------
+    ss : og.SimpleSetup
+        A setup after ``solve()``; its solution path (exact or approximate) is
+        changed in place, so ``ss.getSolutionPath()`` is the shortened path.
+    method : str or None, keyword-only
+        A name in :data:`POST_PROCESSORS`. None picks by the README's table
+        (:func:`default_method`): ``"VertexPulling"`` when ``ss`` comes from a
+        :class:`PolygonMap` (``PolygonMap.simple_setup()``), ``"TautDropIn"`` on
+        any other ``si`` (a user's validity checker behind OMPL's discrete
+        motion validator).
+    max_time : float or None, keyword-only
+        Seconds the method may spend (None: no limit); passed to the method.
+    max_checks : int or None, keyword-only
+        Checks the method may spend (None: no limit): validity calls for
+        TautDropIn, motion checks for the others (README, "Budgets").
+
+    Returns
+    -------
+    SimplifyResult
+        The method's name, seconds, length before and after, and what it
+        counted.
+
+    Raises
+    ------
+    PathError
+        ``ss`` has no solution path, or the path is invalid (the method refuses
+        to shorten a colliding path); the path is left as it was.
+    ParameterError
+        ``method`` is not registered, a budget is out of range, or a budget is
+        given to a method that takes none (``HomotopicShortestPath``); the path
+        is left as it was.
+
+    Examples
+    --------
+    >>> import ptr_ompl
+    >>> from ompl import geometric as og
+    >>> ss = ptr_ompl.load_map("map1").simple_setup()
+    >>> simplify_solution(ss)
+    Traceback (most recent call last):
+        ...
+    ptr_ompl.errors.PathError: the setup has no solution path: call ss.solve() first (it found none, or was not run)
+    """
+    if not isinstance(ss, og.SimpleSetup):
+        raise ParameterError(f"ss must be an og.SimpleSetup, not {type(ss).__name__}")
+    max_checks, max_time = check_budgets(max_checks, max_time)
+    si = ss.getSpaceInformation()
+    name = default_method(si) if method is None else method
+    cls = POST_PROCESSORS.get(name) if isinstance(name, str) else None
+    if cls is None:
+        raise ParameterError(f"method {method!r} is not a registered post-processor; "
+                             f"choose one of {sorted(POST_PROCESSORS)} or None")
+    budgets = {key: value for key, value in (("max_checks", max_checks), ("max_time", max_time)) if value is not None}
+    if budgets and not _takes_budgets(cls):
+        raise ParameterError(f"method {name!r} takes no budget ({', '.join(sorted(budgets))} given): "
+                             "it computes its path in one go")
+    if not ss.haveSolutionPath():
+        raise PathError("the setup has no solution path: call ss.solve() first (it found none, or was not run)")
+    processor = cls(si, **budgets)
+    path = ss.getSolutionPath()         # the setup's own path: the post-processor changes it in place
+    before = path.length()
+    t0 = time.perf_counter()
+    changed = processor.rewire(path)
+    seconds = time.perf_counter() - t0
+    stats = processor.last_stats
+    dropin = getattr(processor, "dropin_stats", None)
+    return SimplifyResult(method=name, seconds=seconds, length_before=before, length_after=path.length(),
+                          changed=bool(changed), validity_calls=None if dropin is None else dropin.calls,
+                          motion_checks=stats.checks + stats.input_checks, stopped=stats.stopped)
