@@ -4,7 +4,10 @@ Each notebook runs in its own Jupyter kernel (nbclient, as ``jupyter nbconvert
 --execute`` or nbmake would run it), with the notebook's folder as working
 directory. A cell that raises fails the test with the cell's traceback; so
 does anything a cell writes to stderr (an OMPL warning, a leaked-object
-report, a Python warning), which a reader would see as noise.
+report, a Python warning), which a reader would see as noise. The one known
+exception is pybullet's build banner ("pybullet build time: ..."), which its C
+library prints when it is imported and nothing can turn off: that line alone is
+dropped (``tests/known_noise.py``).
 """
 
 from pathlib import Path
@@ -13,9 +16,11 @@ import nbclient      # the 'test' extra installs nbclient, nbformat and ipykerne
 import nbformat
 import pytest
 
+from known_noise import without_known_noise
+
 NOTEBOOK_DIR = Path(__file__).resolve().parent.parent / "examples" / "notebooks"
 NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
-EXPECTED = {"compare_simplifiers.ipynb", "reproduce_paper.ipynb"}
+EXPECTED = {"arm_shelf.ipynb", "compare_simplifiers.ipynb", "reproduce_paper.ipynb"}
 CELL_TIMEOUT = 600  # seconds per cell; the slowest cell takes well under a minute, the machine is shared
 KERNEL = "python3"
 
@@ -44,5 +49,11 @@ def test_notebook_runs_top_to_bottom(path):
     assert code_cells and all(cell.execution_count for cell in code_cells)
     for index, cell in enumerate(notebook.cells):
         for output in cell.get("outputs", []):
-            if output.output_type == "stream" and output.name == "stderr":
+            if output.output_type == "stream" and output.name == "stderr" and without_known_noise(output.text):
                 pytest.fail(f"{path.name}: cell {index} wrote to stderr:\n{output.text}")
+
+
+def test_only_pybullets_banner_is_dropped_from_stderr():
+    text = "pybullet build time: Jan 29 2025 23:17:20\nWarning: something\npybullet build time: soon\n"
+    assert without_known_noise(text) == "Warning: something\npybullet build time: soon\n"
+    assert without_known_noise("pybullet build time: Jan  9 2025 03:07:00") == ""
