@@ -19,8 +19,10 @@ The scene owns a pybullet connection: close it with :meth:`PandaScene.close`
 or use the scene as a context manager. Needs the ``arm`` extra
 (``pip install 'ptr-ompl[arm]'``, pybullet >= 3.2).
 
-Measured cost of one check on the default scene (2-core Xeon, shared, seed 0):
-``python -m ptr_ompl.robots.panda`` prints it.
+The cost of one check: ``python -m ptr_ompl.robots.panda`` prints the mean CPU
+time on 2000 uniform random configurations (seed 0): 70-130 us in two runs on
+a shared 2-core Xeon (load 6); ``examples/arm_pybullet.py`` prints the wall
+time of its own run's calls (seed 0: 170-320 us under that load).
 """
 
 from __future__ import annotations
@@ -43,8 +45,9 @@ ARM_JOINTS = 7
 EE_LINK = "panda_grasptarget"      # the point between the fingertips; another URDF: its last link
 FINGER_OPENING = 0.02              # metres per finger, held fixed (the fingers are not planned)
 HOME = (0.0, -0.785, 0.0, -2.356, 0.0, 1.571, 0.785)    # the Panda's ready pose
-# OMPL's default resolution (0.01 of the extent, 0.13 rad here) moves the hand up to 10 cm between
-# two checked states: more than a shelf board is thick. 0.005 is about 7 cm at the hand.
+# OMPL's default resolution (0.01 of the extent 13.4 rad: 0.134 rad) moves the hand 7-8 cm between two
+# checked states when one of joints 1-4 moves alone at the start pose (more when several move), more
+# than a shelf board is thick (2 cm); 0.005 halves that.
 DEFAULT_RESOLUTION = 0.005
 IK_TOLERANCE = 0.005               # metres between the IK solution's hand and the target
 IK_ITERATIONS = 200
@@ -327,14 +330,20 @@ class PandaScene:
         return [(name, half, centre) for name, boxes in OBSTACLES.items() for half, centre in boxes]
 
     def seconds_per_check(self, samples=2000, *, seed=0):
-        """Mean seconds of one :meth:`is_valid` call on ``samples`` uniform random configurations."""
+        """Mean CPU seconds of one :meth:`is_valid` call on ``samples`` uniform random configurations.
+
+        CPU time (``time.process_time``), so that other load on a shared machine
+        does not count. Random configurations collide more often, and deeper,
+        than a planner's: each contact costs pybullet time, so this is an upper
+        figure for a planning run.
+        """
         rng = np.random.default_rng(seed)
         low, high = np.array(self.limits).T
         rows = rng.uniform(low, high, size=(samples, ARM_JOINTS))
-        t0 = time.perf_counter()
+        t0 = time.process_time()
         for q in rows:
             self.is_valid(q)
-        return (time.perf_counter() - t0) / samples
+        return (time.process_time() - t0) / samples
 
     # -- lifetime ---------------------------------------------------------------------------------
 
@@ -359,4 +368,4 @@ if __name__ == "__main__":
     with PandaScene() as scene:
         start, goal = scene.start_goal()
         print(f"{scene.urdf.name}: joints {scene.joints}, start {_format(start)}, goal {_format(goal)}")
-        print(f"{scene.seconds_per_check() * 1e6:.1f} us per check (2000 uniform random configurations, seed 0)")
+        print(f"{scene.seconds_per_check() * 1e6:.1f} us CPU per check (2000 uniform random configurations, seed 0)")
