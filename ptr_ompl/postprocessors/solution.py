@@ -6,6 +6,7 @@ import inspect
 import time
 from dataclasses import dataclass
 
+from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters import polygon_validator_of
@@ -47,17 +48,18 @@ class SimplifyResult:
     stopped: str = ""
 
 
-def default_method(si):
+def default_method(si: ob.SpaceInformation) -> str:
     """The post-processor :func:`simplify_solution` picks for ``si``: VertexPulling on a PolygonMap setup, else TautDropIn."""
     return POLYGON_METHOD if polygon_validator_of(si) is not None else GENERIC_METHOD
 
 
-def _takes_budgets(cls):
+def _takes_budgets(cls: type) -> bool:
     parameters = inspect.signature(cls).parameters
     return "max_checks" in parameters and "max_time" in parameters
 
 
-def simplify_solution(ss, *, method=None, max_time=None, max_checks=None):
+def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time: float | None = None,
+                      max_checks: int | None = None) -> SimplifyResult:
     """Shorten ``ss``'s solution path in place with a ptr_ompl post-processor, as ``ss.simplifySolution()`` does with OMPL's.
 
     Parameters
@@ -96,7 +98,8 @@ def simplify_solution(ss, *, method=None, max_time=None, max_checks=None):
     Examples
     --------
     >>> import ptr_ompl
-    >>> from ompl import geometric as og
+    >>> from ompl import base as ob
+from ompl import geometric as og
     >>> ss = ptr_ompl.load_map("map1").simple_setup()
     >>> simplify_solution(ss)
     Traceback (most recent call last):

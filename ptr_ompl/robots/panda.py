@@ -140,7 +140,9 @@ class PandaScene:
     units = "rad"
     planner_range = None
 
-    def __init__(self, urdf=None, *, query=DEFAULT_QUERY, start=None, goal=None, resolution=DEFAULT_RESOLUTION):
+    def __init__(self, urdf: str | Path | None = None, *, query: str = DEFAULT_QUERY,
+                 start: Sequence[float] | None = None, goal: Sequence[float] | None = None,
+                 resolution: float = DEFAULT_RESOLUTION) -> None:
         pb, pybullet_data = _pybullet()
         if query not in QUERIES:
             raise RobotError(f"query {query!r} is not one of {sorted(QUERIES)}")
@@ -270,11 +272,11 @@ class PandaScene:
             found.append((other, link, other_link, depth))
         return found
 
-    def is_valid(self, q):
+    def is_valid(self, q: Sequence[float]) -> bool:
         """True when the arm at joint values ``q`` penetrates neither an obstacle nor itself."""
         return not self._contacts(q)
 
-    def collisions(self, q):
+    def collisions(self, q: Sequence[float]) -> list[str]:
         """What the arm at ``q`` collides with, in words (an empty list when it is free)."""
         pb, cid = self._pb, self._client
 
@@ -312,7 +314,7 @@ class PandaScene:
         """The start and goal joint values (checked free of collision)."""
         return self._start, self._goal
 
-    def ee_xyz(self, rows) -> np.ndarray:
+    def ee_xyz(self, rows: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """The hand's ``(n, 3)`` positions (metres) for the ``(n, 7)`` joint values ``rows``."""
         pb, cid = self._pb, self._client
         out = []
@@ -321,15 +323,15 @@ class PandaScene:
             out.append(pb.getLinkState(self._robot, self._ee, computeForwardKinematics=True, physicsClientId=cid)[4])
         return np.array(out, dtype=float).reshape(-1, 3)
 
-    def tip_xy(self, rows) -> np.ndarray:
+    def tip_xy(self, rows: np.ndarray | Sequence[Sequence[float]]) -> np.ndarray:
         """The hand's ``(n, 2)`` x, y (metres), for plots."""
         return self.ee_xyz(rows)[:, :2]
 
-    def obstacle_boxes(self):
+    def obstacle_boxes(self) -> list[tuple[str, tuple[float, float, float], tuple[float, float, float]]]:
         """Every obstacle box as ``(name, half extents, centre)``, for drawing."""
         return [(name, half, centre) for name, boxes in OBSTACLES.items() for half, centre in boxes]
 
-    def seconds_per_check(self, samples=2000, *, seed=0):
+    def seconds_per_check(self, samples: int = 2000, *, seed: int = 0) -> float:
         """Mean CPU seconds of one :meth:`is_valid` call on ``samples`` uniform random configurations.
 
         CPU time (``time.process_time``), so that other load on a shared machine
@@ -347,7 +349,7 @@ class PandaScene:
 
     # -- lifetime ---------------------------------------------------------------------------------
 
-    def close(self):
+    def close(self) -> None:
         """Disconnect from the physics server; safe to call twice. A closed scene raises RobotError when used."""
         pb = self._pb
         if isinstance(pb, _Closed):
@@ -356,12 +358,11 @@ class PandaScene:
         if pb.isConnected(self._client):
             pb.disconnect(self._client)
 
-    def __enter__(self):
+    def __enter__(self) -> PandaScene:
         return self
 
-    def __exit__(self, *exc):
+    def __exit__(self, *exc: object) -> None:
         self.close()
-        return False
 
 
 if __name__ == "__main__":
