@@ -187,7 +187,8 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         :mod:`ptr_ompl.benchmark.setups`); a ``robot`` implies ``discrete``. ``raster`` needs
         image maps: their pixel grid, one lookup per state, behind OMPL's discrete validator.
     resolution : float or None, keyword-only
-        OMPL's validity-checking resolution for ``discrete`` and ``raster`` (default 0.01, OMPL's own).
+        OMPL's validity-checking resolution for ``discrete`` and ``raster`` (default 0.01, OMPL's own,
+        or the robot scene's own ``resolution`` where it recommends one: the Panda's 0.005).
     robot : str, sequence of str, (float, float) or None, keyword-only
         ``--robot``'s words: ``"box 20 10"`` (``(20, 10)`` is short for it), ``"car dubins 20"``, ... (the kinds
         of :data:`ptr_ompl.robots.ROBOT_KINDS`): plan in the scene's space, states checked exactly by the
@@ -217,13 +218,19 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     chosen = check_methods(methods, available_methods())
     robot = check_robot(robot)
     checker = check_checker(checker, robot)
-    resolution = check_resolution(resolution)
+    given_resolution = resolution
     planner = check_planner(planner)
     budgets = _budgets(budget)
     mapless = robot is not None and not needs_map(robot)
     worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
     # every scene is built here once, so a bad kind, argument or query fails before any trial runs
     scenes = {name: make_scene(world, robot) for name, world in worlds}
+    # a scene may recommend its own resolution (the Panda's: OMPL's 0.01 lets the hand move more than a
+    # board's thickness between checked states); --resolution overrides it
+    recommended = {getattr(scene, "resolution", None) for scene in scenes.values() if scene is not None}
+    if given_resolution is None and len(recommended) == 1 and None not in recommended:
+        given_resolution = recommended.pop()
+    resolution = check_resolution(given_resolution)
     in_map = {name: world is not None and (scenes[name] is None or getattr(scenes[name], "map_lengths", False))
               for name, world in worlds}
     deltas = {name: _rope_delta(world, rope_delta) if in_map[name] else _given_rope_delta(rope_delta)

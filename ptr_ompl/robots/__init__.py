@@ -6,6 +6,9 @@ benchmark: ``ptr-ompl bench --robot KIND [ARGS ...]`` plans on these scenes.
 * :mod:`.base`: :class:`RobotScene`, the interface every scene implements.
 * :mod:`.planar`: ``box W H`` (SE(2)) and ``car dubins|reeds RADIUS`` over a polygon map.
 * :mod:`.footprint`: the exact footprint test of a box.
+* :mod:`.panda`: :class:`~ptr_ompl.robots.panda.PandaScene`, the Franka Panda of
+  ``pybullet_data`` before a table and a shelf, checked by pybullet (the ``arm``
+  extra: ``pip install 'ptr-ompl[arm]'``; imported only when the kind is built).
 * :mod:`.rigid_body`: :class:`~.rigid_body.RodThroughWindow`, a rod in SE(3) through a window in a wall.
 * :mod:`.registry`: :data:`ROBOT_KINDS` and :func:`make_robot`.
 """

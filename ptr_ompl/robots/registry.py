@@ -15,14 +15,34 @@ __all__ = ["ROBOT_KINDS", "ROBOT_USAGE", "MAPLESS_KINDS", "make_robot", "robot_a
 ROBOT_KINDS: dict[str, Callable[..., RobotScene]] = {
     "box": make_box,
     "car": make_car,
-    # ---- more kinds go here (added when their branches are merged), with their import at the top:
+    "panda": lambda world, args: make_panda(args),
+    "rod": lambda world, args: make_rod(args),
+    # ---- more kinds go here, with their import at the top:
     # "arm": make_planar_arm,     # from .planar_arm import make_planar_arm   (branch planar-arm)
-    # "panda": <its factory>,     # from .panda import ...   (branch panda; no map: listed in MAPLESS_KINDS)
 }
 # how each kind is called, for error messages and --help
-ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda"}
+ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda [URDF]",
+               "rod": "rod"}
 # kinds that bring their own world: --maps does not apply, the factory gets world None
-MAPLESS_KINDS = frozenset({"panda"})
+MAPLESS_KINDS = frozenset({"panda", "rod"})
+
+
+def make_panda(args: Sequence[str]) -> RobotScene:
+    """``panda [URDF]``: the Franka Panda before a table and a shelf (:mod:`.panda`; the ``arm`` extra)."""
+    if len(args) > 1:
+        raise ParameterError(f"--robot panda takes at most one argument, a URDF file; got {' '.join(args)!r}")
+    from .panda import PandaScene      # loads pybullet: RobotError naming the extra when it is missing
+
+    return PandaScene(args[0] if args else None)
+
+
+def make_rod(args: Sequence[str]) -> RobotScene:
+    """``rod``: a 0.6 x 0.1 x 0.1 rod in SE(3) through a window in a wall (:mod:`.rigid_body`)."""
+    if args:
+        raise ParameterError(f"--robot rod takes no arguments; got {' '.join(args)!r}")
+    from .rigid_body import RodThroughWindow
+
+    return RodThroughWindow()
 
 
 def robot_args(robot: str | Sequence | None) -> list[str] | None:
@@ -55,6 +75,8 @@ def make_robot(world, args: Sequence[str]) -> RobotScene:
     Raises :class:`~ptr_ompl.errors.ParameterError` (one line) for an unknown kind or bad arguments.
     """
     words = robot_args(args)
+    if words is None:
+        raise ParameterError("make_robot needs --robot's words, e.g. ['car', 'dubins', '20']")
     kind, rest = words[0], words[1:]
     factory = ROBOT_KINDS.get(kind)
     if factory is None:

@@ -39,6 +39,8 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from ompl import base as ob
 
+from .base import RobotScene
+
 __all__ = ["OBSTACLES", "ROD_HALF", "ROOM_HIGH", "ROOM_LOW", "RodThroughWindow", "rod_is_free"]
 
 ROD_HALF = (0.3, 0.05, 0.05)                    # half extents of the 0.6 x 0.1 x 0.1 rod, body x along its length
@@ -140,7 +142,7 @@ def rod_is_free(x, y, z, qx, qy, qz, qw, obstacles=OBSTACLES):
     return True
 
 
-class RodThroughWindow:
+class RodThroughWindow(RobotScene):
     """The scene: an SE(3) space over the room, the rod's exact state test, a start and a goal.
 
     Attributes ``kind``, ``space_name``, ``units`` and ``planner_range``
