@@ -39,6 +39,7 @@ class DropInStats:
     cuts: int = 0
     fallback: bool = False
     stopped: str = ""
+    validator_motions: int = 0     # motions also passed to check_motion (a motion validator of the user's)
 
 
 class Budget:
@@ -128,6 +129,8 @@ class DiscreteWalker:
             if not self.valid(self.interpolate(a, b, j / nd)):
                 self.stats.blocked += 1
                 return False, j / nd
+        if self.check_motion is not None:
+            self.stats.validator_motions += 1
         if self.check_motion is not None and not self.check_motion(a, b):
             self.stats.blocked += 1
             return False, 0.5

@@ -35,6 +35,14 @@ from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["TautDropIn"]
 
+# Motion validators whose checkMotion(s1, s2) walks exactly the states DiscreteWalker walks: s2, then
+# space.interpolate(s1, s2, mid / nd) in the same bisection queue (OMPL 2.0.1's DiscreteMotionValidator,
+# bound as the bare MotionValidator, and the Dubins and Reeds-Shepp validators that si.setup() installs
+# for those spaces: their interpolate with a cached path is the same computation). Any other validator
+# gets si.checkMotion on every motion accepted: counted in DropInStats.validator_motions; its validity
+# calls happen inside OMPL and are not in phase_calls.
+_REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
+
 
 def _check_optional(value, name, *, integer=False, minimum=0.0):
     if value is None:
@@ -136,7 +144,7 @@ class TautDropIn(PathPostProcessor):
             return False
         # OMPL's DiscreteMotionValidator (the default) is reproduced state for state; any other motion
         # validator (exact, user-written) also has the last word on every motion accepted.
-        custom = type(si.getMotionValidator()) is not ob.MotionValidator
+        custom = type(si.getMotionValidator()) not in _REPRODUCED
         try:
             out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
                               key=state_key(si), margin=self.margin,
