@@ -10,6 +10,8 @@ Nothing here knows about OMPL.
 
 from __future__ import annotations
 
+import heapq
+
 from .dropin_walker import Segment, line_distance, standoff_backoff, tally
 
 __all__ = ["blocked_state", "cut_corner", "outer_probe", "sweep_corners", "long_shortcuts", "SAFETY_RETRIES",
@@ -200,23 +202,42 @@ def long_shortcuts(path, segs, walker, distance, segment_count, tests):
     at 0.05, 9/120 without long shortcuts). Changes ``path`` and ``segs`` in
     place; returns how many were taken.
     """
-    taken, changed = 0, True
-    while tests > 0 and changed:
-        changed = False
-        arc = [0.0]
-        for k in range(len(path) - 1):
-            arc.append(arc[-1] + distance(path[k], path[k + 1]))
-        pairs = sorted(((arc[j] - arc[i] - distance(path[i], path[j]), i, j)
-                        for i in range(len(path) - 2) for j in range(i + 2, len(path))), reverse=True)
-        for saving, i, j in pairs:
-            if tests <= 0 or saving < LONG_GAIN * arc[-1]:
-                break
-            tests -= 1
-            if walker.motion(path[i], path[j])[0]:
-                n_ij = max(1, int(segment_count(path[i], path[j])))
-                path[i + 1:j] = []
-                segs[i:j] = [Segment(path[i], path[i + 1], n_ij, 0, n_ij, "long")]
-                taken += 1
-                changed = True
-                break
+    taken = 0
+    n = len(path)
+    arc = [0.0]
+    for k in range(n - 1):
+        arc.append(arc[-1] + distance(path[k], path[k + 1]))
+    need = LONG_GAIN * arc[-1]
+    # Savings only shrink as the path shortens, so a saving computed once is an upper bound: a lazy
+    # max-heap keyed on it, each popped pair's saving recomputed on today's path before it is tested.
+    heap = []
+    for i in range(n - 2):
+        for j in range(i + 2, n):
+            if arc[j] - arc[i] >= need:              # a pair spanning less cannot save enough
+                saving = arc[j] - arc[i] - distance(path[i], path[j])
+                if saving >= need:
+                    heap.append((-saving, id(path[i]), id(path[j]), path[i], path[j]))
+    heapq.heapify(heap)
+    where = {id(x): k for k, x in enumerate(path)}
+    while tests > 0 and heap:
+        _, ia, ib, x, y = heapq.heappop(heap)
+        if ia not in where or ib not in where:
+            continue                                 # a vertex a shortcut taken has removed
+        i, j = where[ia], where[ib]
+        saving = arc[j] - arc[i] - distance(x, y)
+        if saving < LONG_GAIN * arc[-1]:
+            continue
+        if heap and saving < -heap[0][0]:
+            heapq.heappush(heap, (-saving, ia, ib, x, y))   # another pair may save more now
+            continue
+        tests -= 1
+        if walker.motion(x, y)[0]:
+            n_ij = max(1, int(segment_count(x, y)))
+            path[i + 1:j] = []
+            segs[i:j] = [Segment(x, y, n_ij, 0, n_ij, "long")]
+            taken += 1
+            arc = [0.0]
+            for k in range(len(path) - 1):
+                arc.append(arc[-1] + distance(path[k], path[k + 1]))
+            where = {id(v): k for k, v in enumerate(path)}
     return taken

@@ -51,7 +51,7 @@ class Budget:
         self.enforced = True
 
     def check(self, stats):
-        if not self.enforced:
+        if not self.enforced or (self.max_checks is None and self.deadline is None):
             return
         if self.max_checks is not None and stats.calls >= self.max_checks:
             raise BudgetExhausted("max_checks")
@@ -59,32 +59,46 @@ class Budget:
             raise BudgetExhausted("max_time")
 
 
-def bisection_order(nd):
-    """The interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (queue of halves)."""
-    order = []
+def _bisection_indices(nd):
+    """Yield the interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (a queue of halves)."""
     if nd < 2:
-        return order
+        return
     queue = [(1, nd - 1)]
     head = 0
     while head < len(queue):
         lo, hi = queue[head]
         head += 1
         mid = (lo + hi) // 2
-        order.append(mid)
+        yield mid
         if lo < mid:
             queue.append((lo, mid - 1))
         if hi > mid:
             queue.append((mid + 1, hi))
-    return order
+
+
+def bisection_order(nd):
+    """The interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (queue of halves)."""
+    return list(_bisection_indices(nd))
+
+
+def _recorded(nd, orders):
+    """OMPL's order for ``nd``, generated lazily (a blocked motion needs its first few) and kept once complete."""
+    done = []
+    for j in _bisection_indices(nd):
+        done.append(j)
+        yield j
+    orders[nd] = done
 
 
 class DiscreteWalker:
     """Motion tests on the discrete validator's own states, with cached state answers and a budget."""
 
     def __init__(self, is_valid, interpolate, segment_count, key=None, *, stats=None, budget=None, refine=1,
-                 check_motion=None):
+                 check_motion=None, probe=None):
         self._is_valid = is_valid
         self.interpolate = interpolate
+        # probe(a, b, t): the state at t for one validity test only: it may be a reused scratch state
+        self._probe = probe if probe is not None else interpolate
         self.segment_count = segment_count
         self.key = key
         self.cache = {}
@@ -114,26 +128,44 @@ class DiscreteWalker:
         With ``refine`` k > 1 the motion is tested on ``k * nd`` pieces (and so
         also on the validator's own ``nd`` states when k is an integer).
         """
-        self.stats.motions += 1
+        stats = self.stats
+        stats.motions += 1
         if not self.valid(b):
-            self.stats.blocked += 1
+            stats.blocked += 1
             return False, 1.0
         k = self.refine if refine is None else int(refine)
         nd = int(self.segment_count(a, b)) * k
         order = self._orders.get(nd)
         if order is None:
-            order = bisection_order(nd)
-            if len(self._orders) < 256:
-                self._orders[nd] = order
+            order = _recorded(nd, self._orders)
+        # valid() inlined: this loop is where the Python time per validity call goes
+        probe, key, cache, is_valid, budget = self._probe, self.key, self.cache, self._is_valid, self.budget
+        limited = budget.enforced and (budget.max_checks is not None or budget.deadline is not None)
         for j in order:
-            if not self.valid(self.interpolate(a, b, j / nd)):
-                self.stats.blocked += 1
+            x = probe(a, b, j / nd)
+            if key is not None:
+                kx = key(x)
+                answer = cache.get(kx)
+                if answer is None:
+                    if limited:
+                        budget.check(stats)
+                    stats.calls += 1
+                    answer = cache[kx] = bool(is_valid(x))
+                else:
+                    stats.cache_hits += 1
+            else:
+                if limited:
+                    budget.check(stats)
+                stats.calls += 1
+                answer = bool(is_valid(x))
+            if not answer:
+                stats.blocked += 1
                 return False, j / nd
         if self.check_motion is not None:
-            self.stats.validator_motions += 1
-        if self.check_motion is not None and not self.check_motion(a, b):
-            self.stats.blocked += 1
-            return False, 0.5
+            stats.validator_motions += 1
+            if not self.check_motion(a, b):
+                stats.blocked += 1
+                return False, 0.5
         return True, None
 
 

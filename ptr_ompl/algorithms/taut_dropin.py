@@ -250,7 +250,7 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
                 bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
                 rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
                 standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS, check_motion=None,
-                stats=None):
+                stats=None, probe=None):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
@@ -268,7 +268,7 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     stats = stats if stats is not None else DropInStats()
     budget = Budget(max_checks, max_time)
     walker = DiscreteWalker(is_valid, interpolate, segment_count, key, stats=stats, budget=budget,
-                            check_motion=check_motion)
+                            check_motion=check_motion, probe=probe)
     points = list(points)
     n = len(points)
     if n < 3:

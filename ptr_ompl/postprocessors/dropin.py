@@ -130,10 +130,16 @@ class TautDropIn(PathPostProcessor):
         states = [si.cloneState(s) for s in path.getStates()]    # owned copies: no views into the path
         space = si.getStateSpace()
 
-        def interpolate(a, b, t):
+        def interpolate(a, b, t):              # a state the algorithm may keep (in the path): owned
             out = si.allocState()
             space.interpolate(a, b, float(t), out)
             return out
+
+        scratch = si.allocState()
+
+        def probe(a, b, t):                    # a state tested once and dropped: one scratch state, reused
+            space.interpolate(a, b, t, scratch)
+            return scratch
 
         dstats = DropInStats()
         self.dropin_stats = dstats
@@ -152,7 +158,7 @@ class TautDropIn(PathPostProcessor):
                               max_checks=self.max_checks, max_time=self.max_time, safety=self.safety, rounds=self.rounds,
                               dense=self.dense, jump_bisections=self.jump_bisections, standoff=self.standoff,
                               min_gain=self.min_gain, long_tests=self.long_tests, stats=dstats,
-                              check_motion=si.checkMotion if custom else None)
+                              check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
         stats.checks = dstats.motions

@@ -13,11 +13,12 @@ The worlds (each a Python validity checker behind OMPL's default ``DiscreteMotio
   one state per pixel;
 * ``chain10``: a planar chain of 10 unit links (a compound of 10 ``SO2StateSpace``), based at (0, 0), two
   wall blocks; no link may cross a block or another link, resolution 0.01. Stock RRT found no path there
-  in 5 s (seeds 0-3), RRTConnect does: run it with ``--planners RRTConnect``.
+  in 5-15 s (seeds 0-3), RRTConnect does: run it with ``--planners RRTConnect``.
 
 Per planner (stock RRT and RRTConnect, default settings), ``N`` raw paths; on a copy of each, simplifyMax
 and TautDropIn. Reported per method: mean length, median validity calls (counted in the checker wrapper),
-median time, median time inside the checker, how many results collide at 10x the resolution (a fresh
+median CPU time (process time: less noisy than wall time on a shared machine), median wall time inside
+the checker, how many results collide at 10x the resolution (a fresh
 ``si`` at resolution / 10, every motion in the path's direction), TautDropIn's median cache hits and its
 median calls per phase. Timing figures on a shared machine are noisy; calls are exact.
 """
@@ -40,7 +41,7 @@ from ..adapters import seed_ompl
 __all__ = ["SPACES", "build", "main", "run"]
 
 SPACES = ("dubins", "reeds", "se2", "pixel", "chain10")
-PLAN_TIME = {"chain10": 5.0}     # seconds a planner gets (default 1.0): the chain's checker is dear
+PLAN_TIME = 10.0   # seconds a planner gets at most (RRT and RRTConnect stop at their first path)
 RECHECK = 10
 YARD = 20.0
 WALLS = ((5.0, 0.0, 6.0, 14.0), (10.0, 6.0, 11.0, 20.0), (15.0, 0.0, 16.0, 14.0))   # x0, y0, x1, y1
@@ -204,7 +205,7 @@ def run(kind, trials, seed, planners=("RRT", "RRTConnect")):
         records = {"simplifyMax": [], "TautDropIn": []}
         for trial in range(trials):
             seed_ompl(seed + trial)
-            ss = _plan(space, free, resolution, start, goal, planner, PLAN_TIME.get(kind, 1.0))
+            ss = _plan(space, free, resolution, start, goal, planner, PLAN_TIME)
             if ss is None:
                 continue
             raw = og.PathGeometric(ss.getSolutionPath())
@@ -214,14 +215,14 @@ def run(kind, trials, seed, planners=("RRT", "RRTConnect")):
                 si = _si(space, checker, resolution)
                 path = og.PathGeometric(si, list(raw.getStates()))
                 stats = None
-                t = time.perf_counter()
+                t = time.process_time()
                 if method == "simplifyMax":
                     og.PathSimplifier(si).simplifyMax(path)
                 else:
                     processor = TautDropIn(si)
                     processor.rewire(path)
                     stats = processor.dropin_stats
-                elapsed = time.perf_counter() - t
+                elapsed = time.process_time() - t
                 recs.append({"length": path.length(), "calls": checker.calls, "time": elapsed,
                                             "checker": checker.seconds, "collides": _collides(fine, path),
                                             "hits": stats.cache_hits if stats else 0,
