@@ -493,3 +493,101 @@ def test_ptr_lazy_validation_colliding_inputs():
     si = discrete_space_information(wall, 0.01)
     with pytest.raises(PathError):
         PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)]))
+
+
+# -- the OMPL class's keywords and the spaces' own rules (issue 16, points 5 and 7) ---------------------------
+
+@pytest.mark.parametrize("knob", ["margin", "tolerance", "max_sweeps", "bisections", "safety", "rounds", "dense",
+                                  "jump_bisections", "standoff", "min_gain", "long_tests"])
+def test_the_rules_constants_are_no_keywords(knob):
+    si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0)
+    with pytest.raises(TypeError):
+        TautDropIn(si, **{knob: 1})
+
+
+@pytest.mark.parametrize("recheck", [0, -1, 1.5, True, "2"])
+def test_recheck_must_be_a_positive_integer(recheck):
+    from ptr_ompl import ParameterError
+
+    si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0)
+    with pytest.raises(ParameterError, match="recheck"):
+        TautDropIn(si, recheck=recheck)
+
+
+def test_recheck_walks_accepted_motions_on_finer_states():
+    world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
+                       (10, 10), (90, 90), step=5.0)
+    si = discrete_space_information(world, 0.01)
+    raw = plan(exact_si(world), world.start, world.goal, 7)
+    assert raw is not None
+    plain, careful = TautDropIn(si), TautDropIn(si, recheck=4)
+    for processor in (plain, careful):
+        check_result(si, path_from_array(si, path_to_array(raw)), processor)
+    assert careful.dropin_stats.calls > plain.dropin_stats.calls
+
+
+def _car_si(kind):
+    """A 20 x 20 yard with a wall (x in [9, 11], y < 14) for a point car in OMPL's Dubins or Reeds-Shepp space."""
+    space = (ob.DubinsStateSpace if kind == "dubins" else ob.ReedsSheppStateSpace)(1.0)
+    calls = [0]
+
+    def free(state):
+        calls[0] += 1
+        return not (9.0 <= state.getX() <= 11.0 and state.getY() <= 14.0)
+
+    si = bounded_si(space, 2, 20.0, free, resolution=0.005)
+    return si, calls
+
+
+@pytest.mark.parametrize("kind", ["dubins", "reeds"])
+def test_car_spaces_walk_their_own_validators_states(kind):
+    """si.setup() gives these spaces OMPL's Dubins / Reeds-Shepp motion validator, which walks the states the
+    walker walks: no motion is checked twice (validator_motions 0), every call is in a phase, the result holds."""
+    si, calls = _car_si(kind)
+    ss = og.SimpleSetup(si)
+    a, b = si.allocState(), si.allocState()
+    a.setXY(2.0, 2.0)
+    a.setYaw(0.0)
+    b.setXY(18.0, 2.0)
+    b.setYaw(0.0)
+    ss.setStartAndGoalStates(a, b)
+    ss.setPlanner(og.RRTConnect(si))
+    ou.RNG.setSeed(3)
+    ss.solve(5.0)
+    assert ss.haveExactSolutionPath()
+    path = og.PathGeometric(ss.getSolutionPath())
+    before = og.PathGeometric(path)
+    processor = TautDropIn(si)
+    calls[0] = 0
+    changed = processor.rewire(path)
+    stats = processor.dropin_stats
+    assert stats.validator_motions == 0
+    assert calls[0] == stats.calls == sum(stats.phase_calls.values())
+    states = path.getStates()
+    assert all(si.isValid(s) for s in states)
+    assert all(si.checkMotion(states[i], states[i + 1]) for i in range(len(states) - 1))   # the path's direction
+    assert path.length() <= before.length() + 1e-9
+    first, last = before.getState(0), before.getState(before.getStateCount() - 1)
+    assert (states[0].getX(), states[0].getY(), states[0].getYaw()) == (first.getX(), first.getY(), first.getYaw())
+    assert (states[-1].getX(), states[-1].getY(), states[-1].getYaw()) == (last.getX(), last.getY(), last.getYaw())
+    assert changed == (path.getStateCount() != before.getStateCount() or path.length() != before.length())
+
+
+def test_metric_free_space_drops_the_standoff():
+    """Dubins is no metric space: the standoff (Heron's formula) is off there, so taut_dropin runs as with
+    standoff=0; Reeds-Shepp is one, and keeps it."""
+    from ptr_ompl.adapters.spaces import space_traits
+
+    assert space_traits(_car_si("dubins")[0]).metric is False
+    assert space_traits(_car_si("reeds")[0]).metric is True
+    pts = [(0.0, 0.0), (4.0, 6.0), (8.0, 0.0), (12.0, 6.0)]
+    count = lambda a, b: max(1, math.ceil(4 * math.dist(a, b)))
+    free = lambda p: not (5.0 < p[0] < 7.0 and p[1] > 1.0)
+    runs = {}
+    for label, options in (("metric-free", dict(metric=False)), ("standoff 0", dict(standoff=0.0)),
+                           ("metric", {})):
+        stats = DropInStats()
+        runs[label] = (taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=stats, **options),
+                       stats.calls)
+    assert runs["metric-free"] == runs["standoff 0"]
+    assert runs["metric-free"] != runs["metric"]

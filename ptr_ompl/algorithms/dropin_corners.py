@@ -216,11 +216,11 @@ def long_shortcuts(path, segs, walker, distance, segment_count, tests):
             if arc[j] - arc[i] >= need:              # a pair spanning less cannot save enough
                 saving = arc[j] - arc[i] - distance(path[i], path[j])
                 if saving >= need:
-                    heap.append((-saving, id(path[i]), id(path[j]), path[i], path[j]))
+                    heap.append((-saving, -i, -j, id(path[i]), id(path[j]), path[i], path[j]))
     heapq.heapify(heap)
     where = {id(x): k for k, x in enumerate(path)}
     while tests > 0 and heap:
-        _, ia, ib, x, y = heapq.heappop(heap)
+        _, ni, nj, ia, ib, x, y = heapq.heappop(heap)     # ties: the later pair first, as a sort would
         if ia not in where or ib not in where:
             continue                                 # a vertex a shortcut taken has removed
         i, j = where[ia], where[ib]
@@ -228,7 +228,7 @@ def long_shortcuts(path, segs, walker, distance, segment_count, tests):
         if saving < LONG_GAIN * arc[-1]:
             continue
         if heap and saving < -heap[0][0]:
-            heapq.heappush(heap, (-saving, ia, ib, x, y))   # another pair may save more now
+            heapq.heappush(heap, (-saving, ni, nj, ia, ib, x, y))   # another pair may save more now
             continue
         tests -= 1
         if walker.motion(x, y)[0]:

@@ -81,22 +81,35 @@ from .dropin_corners import SAFETY_RETRIES, long_shortcuts, sweep_corners
 from .dropin_walker import (Budget, BudgetExhausted, DiscreteWalker, DropInStats, Segment, line_distance, standoff_backoff,
                             tally)
 
-__all__ = ["taut_dropin", "DEFAULT_MARGIN", "DEFAULT_TOLERANCE", "DEFAULT_MAX_SWEEPS", "DEFAULT_BISECTIONS",
-           "DEFAULT_SAFETY", "DEFAULT_JUMP_BISECTIONS", "DEFAULT_DENSE", "DEFAULT_ROUNDS", "DEFAULT_STANDOFF",
-           "DEFAULT_MIN_GAIN", "DEFAULT_LONG_TESTS"]
+__all__ = ["taut_dropin", "MARGIN", "TOLERANCE", "MAX_SWEEPS", "BISECTIONS", "SAFETY", "JUMP_BISECTIONS", "DENSE",
+           "ROUNDS", "STANDOFF", "MIN_GAIN", "LONG_TESTS"]
 
-DEFAULT_MARGIN = 1          # grid steps (about one resolution step each) a cut backs off
-DEFAULT_TOLERANCE = 1e-3    # a sweep gaining less than this share of the length ends the cutting
-DEFAULT_MAX_SWEEPS = 5
-DEFAULT_BISECTIONS = 5
-DEFAULT_SAFETY = 1          # > 1: accepted motions also walked on this many times the validator's states
-KNOWN_SLACK = 4            # a backed-off jump takes a tested one up to 1/this of the jump further back
-DEFAULT_JUMP_BISECTIONS = 3      # rounds of step 1's bisection between the last free and first blocked jump
-DEFAULT_DENSE = 1            # step 1 also jumps between grid states of the input, every this many
-DEFAULT_ROUNDS = 1           # greedy shortcut + corner-cutting rounds
-DEFAULT_LONG_TESTS = 128     # motions between vertices tested for a shortcut out of the homotopy class
-DEFAULT_MIN_GAIN = 5e-4      # share of the length: a corner whose merge would gain less is not cut
-DEFAULT_STANDOFF = 0.5       # validator steps a backed-off motion keeps farther from the blocked state than the tight one
+# The rules' constants (issue 16, point 7: no user tunes them; the pure function takes them as keywords for
+# the tests only). Each comment says why it has its value.
+MARGIN = 1            # grid pieces a motion limited by a blocked one backs off at least: one piece is one
+                      # validator step, the least that moves its states off the ones that just passed
+TOLERANCE = 1e-3      # a corner sweep gaining less than this share of the length ends the cutting: a further
+                      # sweep costs a motion test per corner for less than the length's 0.1%
+MAX_SWEEPS = 5        # corner sweeps at most: each sweep tests every corner again, and after the first few
+                      # the gains are below TOLERANCE anyway; five bounds the cost of a zig-zag input
+BISECTIONS = 5        # rounds of bisection of a corner's cut: 2^-5 of the leg, finer than the standoff moves
+SAFETY = 1            # accepted motions walked on this many times the validator's states (1: none). Off: on
+                      # the generated mazes a finer walk cost more calls than simplifyMax's total and still
+                      # collided at 10x; the standoff did not. The OMPL class's `recheck` sets it
+JUMP_BISECTIONS = 3   # rounds of step 1's bisection between the last free and the first blocked jump: each free
+                      # probe costs its length, and the corner cuts recover what a coarser jump leaves
+KNOWN_SLACK = 4       # a backed-off jump takes a tested one up to 1/this of the jump further back (no new test)
+DENSE = 1             # step 1 also jumps between the grid states of the input's motions, every this many: 1,
+                      # every state, lets a jump start mid-segment, where an obstacle's shadow ends
+ROUNDS = 1            # greedy shortcut + corner-cutting rounds: a second round's jumps over the cut path cost a
+                      # full walk of it and were not measured to pay
+LONG_TESTS = 128      # motions between vertices tested for a shortcut out of the homotopy class, largest saving
+                      # first: a blocked one costs a few calls, so 128 stay cheap beside a path's own walk
+MIN_GAIN = 5e-4       # share of the length: a corner whose merge would gain less is left alone (its tests would
+                      # cost more calls than the 0.05% it can give)
+STANDOFF = 0.5        # validator steps a backed-off motion keeps farther from the blocked state than the tight one:
+                      # the checker's samples can miss a corner a tight motion clips between two of them. Used
+                      # only where the space is a metric space (Heron's formula needs one); elsewhere 0: MARGIN
 
 
 class _BlockedInput(ValueError):
@@ -246,11 +259,11 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
 
 
 def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=None,
-                margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS,
-                bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None, safety=DEFAULT_SAFETY,
-                rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE, jump_bisections=DEFAULT_JUMP_BISECTIONS,
-                standoff=DEFAULT_STANDOFF, min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS, check_motion=None,
-                stats=None, probe=None):
+                margin=MARGIN, tolerance=TOLERANCE, max_sweeps=MAX_SWEEPS,
+                bisections=BISECTIONS, max_checks=None, max_time=None, safety=SAFETY,
+                rounds=ROUNDS, dense=DENSE, jump_bisections=JUMP_BISECTIONS,
+                standoff=STANDOFF, min_gain=MIN_GAIN, long_tests=LONG_TESTS, check_motion=None,
+                stats=None, probe=None, metric=True):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
@@ -261,11 +274,16 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     number of step 3's tests (0: none); ``safety`` the
     refinement of an extra walk on accepted motions (1: none);
     ``check_motion(a, b)``, when given, must also accept every motion (a
-    non-discrete motion validator). See the module docstring for the steps,
+    non-discrete motion validator); ``probe(a, b, t)`` gives a state for one
+    validity test only (a reused scratch state; default ``interpolate``).
+    ``metric=False`` (the space is no metric space: Dubins) turns the
+    standoff, whose distances to a line need one, into the ``margin`` alone. See the module docstring for the steps,
     budgets and what a colliding input gets (``ValueError``, or dropped).
     ``stats`` (a :class:`DropInStats`) is filled in.
     """
     stats = stats if stats is not None else DropInStats()
+    if not metric:
+        standoff = 0.0
     budget = Budget(max_checks, max_time)
     walker = DiscreteWalker(is_valid, interpolate, segment_count, key, stats=stats, budget=budget,
                             check_motion=check_motion, probe=probe)

@@ -13,23 +13,11 @@ from __future__ import annotations
 from ompl import base as ob
 
 from ..adapters import check_path_states, state_key
+from ..adapters.spaces import space_traits
 from ..algorithms import RewireStats
 from ..algorithms.dropin_walker import DropInStats
 from ..algorithms.options import check_budgets
-from ..algorithms.taut_dropin import (
-    DEFAULT_BISECTIONS,
-    DEFAULT_DENSE,
-    DEFAULT_JUMP_BISECTIONS,
-    DEFAULT_LONG_TESTS,
-    DEFAULT_MARGIN,
-    DEFAULT_MAX_SWEEPS,
-    DEFAULT_MIN_GAIN,
-    DEFAULT_ROUNDS,
-    DEFAULT_SAFETY,
-    DEFAULT_STANDOFF,
-    DEFAULT_TOLERANCE,
-    taut_dropin,
-)
+from ..algorithms.taut_dropin import taut_dropin
 from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
@@ -44,30 +32,21 @@ __all__ = ["TautDropIn"]
 _REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
 
 
-def _check_optional(value, name, *, integer=False, minimum=0.0):
-    if value is None:
-        return None
-    if isinstance(value, bool) or not isinstance(value, (int, float)) or (integer and not isinstance(value, int)):
-        raise ParameterError(f"{name} {value!r} must be a {'integer' if integer else 'number'} or None")
-    if not value >= minimum:
-        raise ParameterError(f"{name} {value!r} must be >= {minimum}")
-    return value
-
-
 class TautDropIn(PathPostProcessor):
     """Greedy galloping shortcuts, corner cuts backed off from what blocked them, long shortcuts: all through ``si.isValid``.
 
     See :mod:`ptr_ompl.algorithms.taut_dropin`. Every motion it accepts is tested on the
-    same states as ``si.checkMotion`` with OMPL's discrete validator; with any
+    same states as ``si.checkMotion`` with OMPL's discrete validator (and the
+    Dubins and Reeds-Shepp validators, which walk the same states); with any
     other motion validator (exact, user-written) ``si.checkMotion`` also has
     the last word on every motion. A jump or cut limited by a blocked one
-    backs off at least ``margin`` grid pieces and until its line lies
-    ``standoff`` validator steps farther from the blocked state (the checker's
-    samples can miss an obstacle corner that a tight motion clips); with
-    ``safety`` > 1 every accepted motion also passes a walk on ``safety``
-    times as many states. It never returns a longer path and keeps the start
-    and goal states' values exactly. It always goes through ``si``, also on a
-    polygon map (it ignores the polygon fast path).
+    backs off at least one grid piece and, where the space is a metric space
+    (``space_traits(si).metric``: not Dubins), until its line lies half a
+    validator step farther from the blocked state (the checker's samples can
+    miss an obstacle corner that a tight motion clips). It never returns a
+    longer path and keeps the start and goal states' values exactly. It
+    always goes through ``si``, also on a polygon map (it ignores the polygon
+    fast path).
 
     Input: every state is tested (a colliding state raises
     :class:`~ptr_ompl.errors.PathError`); input motions are tested only as
@@ -76,43 +55,32 @@ class TautDropIn(PathPostProcessor):
     output needs raises PathError. ``check_input`` is accepted for symmetry
     and ignored: this validation is always on.
 
-    Keywords: ``margin`` (grid pieces, default 1), ``standoff`` (validator
-    steps, 0.5), ``safety`` (default 1: no finer walk), ``min_gain`` (share
-    of the length a corner's merge must be able to gain to be tried,
-    0.0005), ``long_tests`` (motions between vertices tested for a shortcut
-    into another homotopy class, largest saving first: 128), ``max_sweeps``
-    (5), ``bisections`` (5), ``jump_bisections`` (3),
-    ``dense`` (1), ``rounds`` (1), ``max_checks`` (validity calls) and
-    ``max_time`` (seconds): when a budget runs out the search stops, the
-    pieces not yet tested are tested, and the best valid path so far is
-    returned. ``dropin_stats`` holds the calls, motion tests, cache hits,
-    sweeps and cuts of the last call.
+    Keywords: ``recheck`` (an integer >= 1, default 1), the one trade of
+    safety against speed: every motion accepted is also walked on ``recheck``
+    times the validator's states (``recheck=10`` tests what OMPL's re-check at
+    a tenth of the resolution tests, at up to ten times the calls of each
+    accepted motion). ``max_checks`` (validity calls) and ``max_time``
+    (seconds): when a budget runs out the search stops, the pieces not yet
+    tested are tested, and the best valid path so far is returned. The rules'
+    constants are ``ptr_ompl.algorithms.taut_dropin``'s (``MARGIN``,
+    ``STANDOFF``, ...). ``dropin_stats`` holds the calls, motion tests, cache
+    hits, sweeps and cuts of the last call.
     """
 
     name = "TautDropIn"
 
-    def __init__(self, si, *, clearance=0.0, check_input=True, margin=DEFAULT_MARGIN, tolerance=DEFAULT_TOLERANCE,
-                 max_sweeps=DEFAULT_MAX_SWEEPS, bisections=DEFAULT_BISECTIONS, max_checks=None, max_time=None,
-                 safety=None, rounds=DEFAULT_ROUNDS, dense=DEFAULT_DENSE,
-                 jump_bisections=DEFAULT_JUMP_BISECTIONS, standoff=DEFAULT_STANDOFF,
-                 min_gain=DEFAULT_MIN_GAIN, long_tests=DEFAULT_LONG_TESTS):
+    def __init__(self, si, *, clearance=0.0, check_input=True, max_checks=None, max_time=None, recheck=1):
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.clearance > 0.0:
             # on a polygon map the base class would accept it, but every test here is si.isValid's
             raise StateSpaceError(f"clearance {self.clearance:g}: TautDropIn tests states with si.isValid only; "
                                   "put the clearance in the validity checker")
-        self.margin = _check_optional(margin, "margin")
-        self.tolerance = _check_optional(tolerance, "tolerance")
-        self.max_sweeps = _check_optional(max_sweeps, "max_sweeps", integer=True)
-        self.bisections = _check_optional(bisections, "bisections", integer=True)
         self.max_checks, self.max_time = check_budgets(max_checks, max_time)
-        self.safety = DEFAULT_SAFETY if safety is None else _check_optional(safety, "safety", integer=True, minimum=1)
-        self.rounds = _check_optional(rounds, "rounds", integer=True, minimum=1)
-        self.dense = _check_optional(dense, "dense", integer=True, minimum=1)
-        self.jump_bisections = _check_optional(jump_bisections, "jump_bisections", integer=True)
-        self.standoff = _check_optional(standoff, "standoff")
-        self.min_gain = _check_optional(min_gain, "min_gain")
-        self.long_tests = _check_optional(long_tests, "long_tests", integer=True)
+        if isinstance(recheck, bool) or not isinstance(recheck, int) or recheck < 1:
+            raise ParameterError(f"recheck {recheck!r} must be an integer >= 1 (1: the validator's own states only)")
+        self.recheck = recheck
+        # the one rule that depends on the space, read once: the standoff's distances to a line need a metric
+        self._metric = space_traits(si).metric
         self.dropin_stats = DropInStats()
 
     def rewire(self, path):
@@ -153,11 +121,8 @@ class TautDropIn(PathPostProcessor):
         custom = type(si.getMotionValidator()) not in _REPRODUCED
         try:
             out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
-                              key=state_key(si), margin=self.margin,
-                              tolerance=self.tolerance, max_sweeps=self.max_sweeps, bisections=self.bisections,
-                              max_checks=self.max_checks, max_time=self.max_time, safety=self.safety, rounds=self.rounds,
-                              dense=self.dense, jump_bisections=self.jump_bisections, standoff=self.standoff,
-                              min_gain=self.min_gain, long_tests=self.long_tests, stats=dstats,
+                              key=state_key(si), max_checks=self.max_checks, max_time=self.max_time,
+                              safety=self.recheck, metric=self._metric, stats=dstats,
                               check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None

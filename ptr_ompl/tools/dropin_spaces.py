@@ -198,7 +198,7 @@ def _collides(fine, path):
 
 def run(kind, trials, seed, planners=("RRT", "RRTConnect")):
     """Rows ``(planner, method, record list)``; each record a dict of one result's figures."""
-    from .. import TautDropIn
+    from ..postprocessors import TautDropIn
     space, free, resolution, start, goal = build(kind)
     out = []
     for planner in planners:

@@ -125,7 +125,7 @@ def run_study(*, trials=20, seed=0, maps=None, methods=METHODS, resolution=DEFAU
     """One row per (map, method): calls, lengths, times and re-check failures (lists, one entry per trial).
 
     A method is an OMPL simplifier's name or a registered post-processor's,
-    optionally with keywords: ``"TautDropIn:margin=2,rounds=2"``.
+    optionally with keywords: ``"TautDropIn:recheck=2"``.
     """
     maps = list(bundled_map_names()) if maps is None else list(maps)
     rows = []
