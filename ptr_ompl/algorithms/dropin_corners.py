@@ -19,6 +19,8 @@ __all__ = ["blocked_state", "cut_corner", "outer_probe", "sweep_corners", "long_
 
 SAFETY_RETRIES = 3          # back-offs a cut tries after the first
 MAX_BACKOFF = 64           # grid steps a merge's outer probe goes at most
+CUT_GAIN = 1e-9            # share of the legs a cut must save to be tested (above rounding: a collinear cut saves 0)
+_NO_GAIN = object()        # test()'s answer for a cut not worth testing
 LONG_GAIN = 0.05           # share of the length a long shortcut must save (less is tightening: left to the cuts)
 
 
@@ -51,14 +53,22 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
         q = b if k == right.i1 - right.i0 else interpolate(right.x, right.y, (right.i0 + k) / right.n)
         return p, q
 
+    def gains(p, q):
+        # measured in the path's direction before any test: a cut no shorter than the legs it replaces
+        # (in Dubins: a loop; in a metric space: collinear legs) is not worth its calls
+        around = distance(p, v) + distance(v, q)
+        return around - distance(p, q) > CUT_GAIN * around
+
     def test(k):
         p, q = points(k)
-        return p, q, blocked_state(p, q, walker, interpolate)
+        return p, q, (blocked_state(p, q, walker, interpolate) if gains(p, q) else _NO_GAIN)
 
     p, q, hit = test(kmax)
     lo, hi = 0, kmax
     found = None
-    if hit is None:
+    if hit is _NO_GAIN:
+        hit = None                               # no merge: bisect below it
+    elif hit is None:
         # A merge has no blocked cut beyond it to back off from: probe the line a few grid steps
         # further out (into the neighbouring segments) and merge only if it is free too.
         m = int(margin)
@@ -83,6 +93,8 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
         p, q, blocked_at = test(mid)
         if blocked_at is None:
             lo, found = mid, (mid, p, q)
+        elif blocked_at is _NO_GAIN:
+            hi = mid
         else:
             hi, hit = mid, blocked_at
     if found is None:
@@ -99,7 +111,7 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
     k = lo - back
     for k in range(k, max(0, k - SAFETY_RETRIES), -1):
         p, q = points(k)
-        if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
+        if gains(p, q) and walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
             return k, p, q
     return None
 

@@ -59,35 +59,70 @@ class Budget:
             raise BudgetExhausted("max_time")
 
 
-def _bisection_indices(nd):
-    """Yield the interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (a queue of halves)."""
-    if nd < 2:
-        return
-    queue = [(1, nd - 1)]
-    head = 0
-    while head < len(queue):
-        lo, hi = queue[head]
-        head += 1
-        mid = (lo + hi) // 2
-        yield mid
-        if lo < mid:
-            queue.append((lo, mid - 1))
-        if hi > mid:
-            queue.append((mid + 1, hi))
-
-
 def bisection_order(nd):
     """The interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (queue of halves)."""
     return list(_bisection_indices(nd))
 
 
-def _recorded(nd, orders):
-    """OMPL's order for ``nd``, generated lazily (a blocked motion needs its first few) and kept once complete."""
-    done = []
-    for j in _bisection_indices(nd):
-        done.append(j)
-        yield j
-    orders[nd] = done
+class _Order:
+    """OMPL's order for one ``nd`` as its levels (the queue of halves runs level by level: all the middles
+    of one depth, in order, before the next), each level a list, built when a walk first needs it (a
+    blocked motion needs the first few) and kept: iterate :meth:`chunks` for the lists in order."""
+
+    __slots__ = ("levels", "_lo", "_hi")
+
+    def __init__(self, nd):
+        self.levels = []
+        self._lo, self._hi = ([1], [nd - 1]) if nd >= 2 else ([], [])
+
+    @property
+    def complete(self):
+        return not self._lo
+
+    def _grow(self):
+        lo, hi = self._lo, self._hi
+        mids = [(a + b) // 2 for a, b in zip(lo, hi)]
+        nlo, nhi = [], []
+        for a, m, b in zip(lo, mids, hi):          # children in queue order: left half, then right half
+            if a < m:
+                nlo.append(a)
+                nhi.append(m - 1)
+            if b > m:
+                nlo.append(m + 1)
+                nhi.append(b)
+        self.levels.append(mids)
+        self._lo, self._hi = nlo, nhi
+
+    def chunks(self):
+        """The levels' lists in order, building the missing ones as they are reached."""
+        i = 0
+        while True:
+            if i < len(self.levels):
+                yield self.levels[i]
+                i += 1
+            elif self._lo:
+                self._grow()
+            else:
+                return
+
+
+_ORDERS = {}             # nd -> _Order, shared by every walk: the segment counts of one space recur
+_ORDERS_MAX = 1 << 16    # nd values kept at most (about 64 MB at the worst; a bounded space's counts are fewer)
+
+
+def _order(nd):
+    order = _ORDERS.get(nd)
+    if order is None:
+        if len(_ORDERS) >= _ORDERS_MAX:
+            _ORDERS.clear()
+        order = _ORDERS[nd] = _Order(nd)
+    return order
+
+
+def _bisection_indices(nd):
+    """Yield the interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (a queue of halves)."""
+    for level in _Order(nd).chunks():
+        yield from level
 
 
 class DiscreteWalker:
@@ -106,7 +141,6 @@ class DiscreteWalker:
         self.budget = budget if budget is not None else Budget()
         self.refine = int(refine)
         self.check_motion = check_motion
-        self._orders = {}
 
     def valid(self, x):
         k = self.key(x) if self.key is not None else None
@@ -135,32 +169,32 @@ class DiscreteWalker:
             return False, 1.0
         k = self.refine if refine is None else int(refine)
         nd = int(self.segment_count(a, b)) * k
-        order = self._orders.get(nd)
-        if order is None:
-            order = _recorded(nd, self._orders)
+        order = _order(nd)
+        levels = order.levels if order.complete else order.chunks()
         # valid() inlined: this loop is where the Python time per validity call goes
         probe, key, cache, is_valid, budget = self._probe, self.key, self.cache, self._is_valid, self.budget
         limited = budget.enforced and (budget.max_checks is not None or budget.deadline is not None)
-        for j in order:
-            x = probe(a, b, j / nd)
-            if key is not None:
-                kx = key(x)
-                answer = cache.get(kx)
-                if answer is None:
+        for level in levels:
+            for j in level:
+                x = probe(a, b, j / nd)
+                if key is not None:
+                    kx = key(x)
+                    answer = cache.get(kx)
+                    if answer is None:
+                        if limited:
+                            budget.check(stats)
+                        stats.calls += 1
+                        answer = cache[kx] = bool(is_valid(x))
+                    else:
+                        stats.cache_hits += 1
+                else:
                     if limited:
                         budget.check(stats)
                     stats.calls += 1
-                    answer = cache[kx] = bool(is_valid(x))
-                else:
-                    stats.cache_hits += 1
-            else:
-                if limited:
-                    budget.check(stats)
-                stats.calls += 1
-                answer = bool(is_valid(x))
-            if not answer:
-                stats.blocked += 1
-                return False, j / nd
+                    answer = bool(is_valid(x))
+                if not answer:
+                    stats.blocked += 1
+                    return False, j / nd
         if self.check_motion is not None:
             stats.validator_motions += 1
             if not self.check_motion(a, b):

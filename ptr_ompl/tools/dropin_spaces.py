@@ -1,7 +1,7 @@
 """TautDropIn against OMPL's simplifyMax in the spaces of issue 16, on copies of the same raw paths.
 
 ``python -m ptr_ompl.tools.dropin_spaces --space dubins|reeds|se2|pixel|chain10 [--trials N] [--seed S]
-[--planners RRT RRTConnect]``
+[--planners RRT RRTConnect] [--repeats R]``
 
 The worlds (each a Python validity checker behind OMPL's default ``DiscreteMotionValidator``):
 
@@ -17,8 +17,9 @@ The worlds (each a Python validity checker behind OMPL's default ``DiscreteMotio
 
 Per planner (stock RRT and RRTConnect, default settings), ``N`` raw paths; on a copy of each, simplifyMax
 and TautDropIn. Reported per method: mean length, median validity calls (counted in the checker wrapper),
-median CPU time (process time: less noisy than wall time on a shared machine), median wall time inside
-the checker, how many results collide at 10x the resolution (a fresh
+median CPU time (process time: on a machine shared with other processes wall time was measured at
+2.5-3.5x it for a 20 ms call, the short ones less), median wall time inside the checker (each the least of
+``--repeats`` runs, 3 by default), how many results collide at 10x the resolution (a fresh
 ``si`` at resolution / 10, every motion in the path's direction), TautDropIn's median cache hits and its
 median calls per phase. Timing figures on a shared machine are noisy; calls are exact.
 """
@@ -196,9 +197,36 @@ def _collides(fine, path):
     return any(not fine.checkMotion(states[i], states[i + 1]) for i in range(len(states) - 1))
 
 
-def run(kind, trials, seed, planners=("RRT", "RRTConnect")):
-    """Rows ``(planner, method, record list)``; each record a dict of one result's figures."""
+def _measure(method, space, free, resolution, raw, fine, seed, repeats):
+    """One method on copies of ``raw``, ``repeats`` times (OMPL seeded alike): the figures of the first run,
+    the least CPU time and checker time of all (the least is the one the other processes disturbed least)."""
     from ..postprocessors import TautDropIn
+    best = None
+    for _ in range(repeats):
+        seed_ompl(seed)
+        checker = Counted(free)
+        si = _si(space, checker, resolution)
+        path = og.PathGeometric(si, list(raw.getStates()))
+        stats = None
+        t = time.process_time()
+        if method == "simplifyMax":
+            og.PathSimplifier(si).simplifyMax(path)
+        else:
+            processor = TautDropIn(si)
+            processor.rewire(path)
+            stats = processor.dropin_stats
+        elapsed = time.process_time() - t
+        if best is None:
+            best = {"length": path.length(), "calls": checker.calls, "time": elapsed, "checker": checker.seconds,
+                    "collides": _collides(fine, path), "hits": stats.cache_hits if stats else 0,
+                    "phases": dict(stats.phase_calls) if stats else {}}
+        else:
+            best["time"], best["checker"] = min(best["time"], elapsed), min(best["checker"], checker.seconds)
+    return best
+
+
+def run(kind, trials, seed, planners=("RRT", "RRTConnect"), repeats=3):
+    """Rows ``(planner, method, record list)``; each record a dict of one result's figures."""
     space, free, resolution, start, goal = build(kind)
     out = []
     for planner in planners:
@@ -211,28 +239,13 @@ def run(kind, trials, seed, planners=("RRT", "RRTConnect")):
             raw = og.PathGeometric(ss.getSolutionPath())
             fine = _si(space, free, resolution / RECHECK)
             for method, recs in records.items():
-                checker = Counted(free)
-                si = _si(space, checker, resolution)
-                path = og.PathGeometric(si, list(raw.getStates()))
-                stats = None
-                t = time.process_time()
-                if method == "simplifyMax":
-                    og.PathSimplifier(si).simplifyMax(path)
-                else:
-                    processor = TautDropIn(si)
-                    processor.rewire(path)
-                    stats = processor.dropin_stats
-                elapsed = time.process_time() - t
-                recs.append({"length": path.length(), "calls": checker.calls, "time": elapsed,
-                                            "checker": checker.seconds, "collides": _collides(fine, path),
-                                            "hits": stats.cache_hits if stats else 0,
-                                            "phases": dict(stats.phase_calls) if stats else {}})
+                recs.append(_measure(method, space, free, resolution, raw, fine, seed + trial, repeats))
         out.extend((planner, method, recs) for method, recs in records.items())
     return out
 
 
 def format_rows(rows):
-    lines = [(f"{'planner':11s}{'method':12s}{'n':>3s}{'length':>9s}{'calls':>8s}{'ms':>8s}{'chk ms':>8s}"
+    lines = [(f"{'planner':11s}{'method':12s}{'n':>3s}{'length':>9s}{'calls':>8s}{'cpu ms':>8s}{'chk ms':>8s}"
              f"{'10x':>5s}{'hits':>7s}  phases")]
     for planner, method, recs in rows:
         if not recs:
@@ -252,14 +265,15 @@ def main(argv=None):
     parser.add_argument("--space", choices=SPACES, required=True)
     parser.add_argument("--trials", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)
+    parser.add_argument("--repeats", type=int, default=3, help="runs per method and path; the least time counts")
     parser.add_argument("--planners", nargs="+", default=["RRT", "RRTConnect"], choices=["RRT", "RRTConnect"])
     args = parser.parse_args(argv)
-    if args.trials < 1:
-        print(f"{parser.prog}: error: --trials {args.trials} must be >= 1", file=sys.stderr)
+    if args.trials < 1 or args.repeats < 1:
+        print(f"{parser.prog}: error: --trials {args.trials} and --repeats {args.repeats} must be >= 1", file=sys.stderr)
         return 2
     ou.setLogLevel(ou.LogLevel.LOG_NONE)
     print(f"{args.space}: {args.trials} trials, seed {args.seed}")
-    print(format_rows(run(args.space, args.trials, args.seed, args.planners)))
+    print(format_rows(run(args.space, args.trials, args.seed, args.planners, args.repeats)))
     return 0
 
 
