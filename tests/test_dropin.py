@@ -591,3 +591,15 @@ def test_metric_free_space_drops_the_standoff():
                        stats.calls)
     assert runs["metric-free"] == runs["standoff 0"]
     assert runs["metric-free"] != runs["metric"]
+
+
+def test_a_distance_without_the_triangle_inequality_never_lengthens():
+    """Squared Euclidean distance: a straight jump over three collinear states is longer (4 > 1 + 1) than the
+    states it replaces; the result is the input, unchanged, never a longer path."""
+    pts = [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 1.0)]
+    squared = lambda a, b: math.dist(a, b) ** 2
+    count = lambda a, b: max(1, math.ceil(4 * math.dist(a, b)))
+    stats = DropInStats()
+    out = taut_dropin(pts, lambda p: True, _lin, squared, count, key=lambda s: s, stats=stats)
+    assert sum(squared(p, q) for p, q in zip(out, out[1:])) <= sum(squared(p, q) for p, q in zip(pts, pts[1:]))
+    assert out == pts and stats.fallback

@@ -323,8 +323,12 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
         return points                            # the input, unchanged (nothing verified beyond its states)
     tally(stats, "jumps")
     base = list(path)
-    if _length(base, distance) > input_length:   # cannot happen (jumps are straight); kept as a guard
-        raise AssertionError("step 1 lengthened the path")
+    if _length(base, distance) > input_length:
+        # A jump a -> c is no longer than a -> b -> c wherever the triangle inequality holds in the path's
+        # direction (R^n, SE(2), and Dubins too: the curve through b is one way from a to c); the guard
+        # stands for a space whose distance breaks it: the input is returned, never a longer path.
+        stats.fallback = True
+        return points
     current = _length(base, distance)
     try:
         for round_ in range(rounds):
