@@ -10,6 +10,8 @@ Nothing here knows about OMPL.
 
 from __future__ import annotations
 
+import heapq
+
 from .dropin_walker import Segment, line_distance, standoff_backoff, tally
 
 __all__ = ["blocked_state", "cut_corner", "outer_probe", "sweep_corners", "long_shortcuts", "SAFETY_RETRIES",
@@ -17,6 +19,8 @@ __all__ = ["blocked_state", "cut_corner", "outer_probe", "sweep_corners", "long_
 
 SAFETY_RETRIES = 3          # back-offs a cut tries after the first
 MAX_BACKOFF = 64           # grid steps a merge's outer probe goes at most
+CUT_GAIN = 1e-9            # share of the legs a cut must save to be tested (above rounding: a collinear cut saves 0)
+_NO_GAIN = object()        # test()'s answer for a cut not worth testing
 LONG_GAIN = 0.05           # share of the length a long shortcut must save (less is tightening: left to the cuts)
 
 
@@ -49,14 +53,22 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
         q = b if k == right.i1 - right.i0 else interpolate(right.x, right.y, (right.i0 + k) / right.n)
         return p, q
 
+    def gains(p, q):
+        # measured in the path's direction before any test: a cut no shorter than the legs it replaces
+        # (in Dubins: a loop; in a metric space: collinear legs) is not worth its calls
+        around = distance(p, v) + distance(v, q)
+        return around - distance(p, q) > CUT_GAIN * around
+
     def test(k):
         p, q = points(k)
-        return p, q, blocked_state(p, q, walker, interpolate)
+        return p, q, (blocked_state(p, q, walker, interpolate) if gains(p, q) else _NO_GAIN)
 
     p, q, hit = test(kmax)
     lo, hi = 0, kmax
     found = None
-    if hit is None:
+    if hit is _NO_GAIN:
+        hit = None                               # no merge: bisect below it
+    elif hit is None:
         # A merge has no blocked cut beyond it to back off from: probe the line a few grid steps
         # further out (into the neighbouring segments) and merge only if it is free too.
         m = int(margin)
@@ -81,6 +93,8 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
         p, q, blocked_at = test(mid)
         if blocked_at is None:
             lo, found = mid, (mid, p, q)
+        elif blocked_at is _NO_GAIN:
+            hi = mid
         else:
             hi, hit = mid, blocked_at
     if found is None:
@@ -97,7 +111,7 @@ def cut_corner(a, v, b, left, right, walker, interpolate, distance, margin, bise
     k = lo - back
     for k in range(k, max(0, k - SAFETY_RETRIES), -1):
         p, q = points(k)
-        if walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
+        if gains(p, q) and walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=safety)[0]:
             return k, p, q
     return None
 
@@ -200,23 +214,42 @@ def long_shortcuts(path, segs, walker, distance, segment_count, tests):
     at 0.05, 9/120 without long shortcuts). Changes ``path`` and ``segs`` in
     place; returns how many were taken.
     """
-    taken, changed = 0, True
-    while tests > 0 and changed:
-        changed = False
-        arc = [0.0]
-        for k in range(len(path) - 1):
-            arc.append(arc[-1] + distance(path[k], path[k + 1]))
-        pairs = sorted(((arc[j] - arc[i] - distance(path[i], path[j]), i, j)
-                        for i in range(len(path) - 2) for j in range(i + 2, len(path))), reverse=True)
-        for saving, i, j in pairs:
-            if tests <= 0 or saving < LONG_GAIN * arc[-1]:
-                break
-            tests -= 1
-            if walker.motion(path[i], path[j])[0]:
-                n_ij = max(1, int(segment_count(path[i], path[j])))
-                path[i + 1:j] = []
-                segs[i:j] = [Segment(path[i], path[i + 1], n_ij, 0, n_ij, "long")]
-                taken += 1
-                changed = True
-                break
+    taken = 0
+    n = len(path)
+    arc = [0.0]
+    for k in range(n - 1):
+        arc.append(arc[-1] + distance(path[k], path[k + 1]))
+    need = LONG_GAIN * arc[-1]
+    # Savings only shrink as the path shortens, so a saving computed once is an upper bound: a lazy
+    # max-heap keyed on it, each popped pair's saving recomputed on today's path before it is tested.
+    heap = []
+    for i in range(n - 2):
+        for j in range(i + 2, n):
+            if arc[j] - arc[i] >= need:              # a pair spanning less cannot save enough
+                saving = arc[j] - arc[i] - distance(path[i], path[j])
+                if saving >= need:
+                    heap.append((-saving, -i, -j, id(path[i]), id(path[j]), path[i], path[j]))
+    heapq.heapify(heap)
+    where = {id(x): k for k, x in enumerate(path)}
+    while tests > 0 and heap:
+        _, ni, nj, ia, ib, x, y = heapq.heappop(heap)     # ties: the later pair first, as a sort would
+        if ia not in where or ib not in where:
+            continue                                 # a vertex a shortcut taken has removed
+        i, j = where[ia], where[ib]
+        saving = arc[j] - arc[i] - distance(x, y)
+        if saving < LONG_GAIN * arc[-1]:
+            continue
+        if heap and saving < -heap[0][0]:
+            heapq.heappush(heap, (-saving, ni, nj, ia, ib, x, y))   # another pair may save more now
+            continue
+        tests -= 1
+        if walker.motion(x, y)[0]:
+            n_ij = max(1, int(segment_count(x, y)))
+            path[i + 1:j] = []
+            segs[i:j] = [Segment(x, y, n_ij, 0, n_ij, "long")]
+            taken += 1
+            arc = [0.0]
+            for k in range(len(path) - 1):
+                arc.append(arc[-1] + distance(path[k], path[k + 1]))
+            where = {id(v): k for k, v in enumerate(path)}
     return taken

@@ -39,6 +39,7 @@ class DropInStats:
     cuts: int = 0
     fallback: bool = False
     stopped: str = ""
+    validator_motions: int = 0     # motions also passed to check_motion (a motion validator of the user's)
 
 
 class Budget:
@@ -50,7 +51,7 @@ class Budget:
         self.enforced = True
 
     def check(self, stats):
-        if not self.enforced:
+        if not self.enforced or (self.max_checks is None and self.deadline is None):
             return
         if self.max_checks is not None and stats.calls >= self.max_checks:
             raise BudgetExhausted("max_checks")
@@ -60,30 +61,79 @@ class Budget:
 
 def bisection_order(nd):
     """The interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (queue of halves)."""
-    order = []
-    if nd < 2:
-        return order
-    queue = [(1, nd - 1)]
-    head = 0
-    while head < len(queue):
-        lo, hi = queue[head]
-        head += 1
-        mid = (lo + hi) // 2
-        order.append(mid)
-        if lo < mid:
-            queue.append((lo, mid - 1))
-        if hi > mid:
-            queue.append((mid + 1, hi))
+    return list(_bisection_indices(nd))
+
+
+class _Order:
+    """OMPL's order for one ``nd`` as its levels (the queue of halves runs level by level: all the middles
+    of one depth, in order, before the next), each level a list, built when a walk first needs it (a
+    blocked motion needs the first few) and kept: iterate :meth:`chunks` for the lists in order."""
+
+    __slots__ = ("levels", "_lo", "_hi")
+
+    def __init__(self, nd):
+        self.levels = []
+        self._lo, self._hi = ([1], [nd - 1]) if nd >= 2 else ([], [])
+
+    @property
+    def complete(self):
+        return not self._lo
+
+    def _grow(self):
+        lo, hi = self._lo, self._hi
+        mids = [(a + b) // 2 for a, b in zip(lo, hi)]
+        nlo, nhi = [], []
+        for a, m, b in zip(lo, mids, hi):          # children in queue order: left half, then right half
+            if a < m:
+                nlo.append(a)
+                nhi.append(m - 1)
+            if b > m:
+                nlo.append(m + 1)
+                nhi.append(b)
+        self.levels.append(mids)
+        self._lo, self._hi = nlo, nhi
+
+    def chunks(self):
+        """The levels' lists in order, building the missing ones as they are reached."""
+        i = 0
+        while True:
+            if i < len(self.levels):
+                yield self.levels[i]
+                i += 1
+            elif self._lo:
+                self._grow()
+            else:
+                return
+
+
+_ORDERS: dict[int, "_Order"] = {}   # nd -> _Order, shared by every walk: the segment counts of one space recur
+_ORDERS_MAX = 1 << 16    # nd values kept at most (about 64 MB at the worst; a bounded space's counts are fewer)
+
+
+def _order(nd):
+    order = _ORDERS.get(nd)
+    if order is None:
+        if len(_ORDERS) >= _ORDERS_MAX:
+            _ORDERS.clear()
+        order = _ORDERS[nd] = _Order(nd)
     return order
+
+
+def _bisection_indices(nd):
+    """Yield the interior indices 1 .. nd-1 in OMPL's DiscreteMotionValidator order (a queue of halves)."""
+    for level in _Order(nd).chunks():
+        yield from level
 
 
 class DiscreteWalker:
     """Motion tests on the discrete validator's own states, with cached state answers and a budget."""
 
     def __init__(self, is_valid, interpolate, segment_count, key=None, *, stats=None, budget=None, refine=1,
-                 check_motion=None):
+                 check_motion=None, probe=None):
         self._is_valid = is_valid
         self.interpolate = interpolate
+        # probe(a, b, t): the state at t for one validity test only: it may be a reused scratch state
+        self._probe = probe if probe is not None else interpolate
         self.segment_count = segment_count
         self.key = key
         self.cache = {}
@@ -91,7 +141,6 @@ class DiscreteWalker:
         self.budget = budget if budget is not None else Budget()
         self.refine = int(refine)
         self.check_motion = check_motion
-        self._orders = {}
 
     def valid(self, x):
         k = self.key(x) if self.key is not None else None
@@ -113,24 +162,44 @@ class DiscreteWalker:
         With ``refine`` k > 1 the motion is tested on ``k * nd`` pieces (and so
         also on the validator's own ``nd`` states when k is an integer).
         """
-        self.stats.motions += 1
+        stats = self.stats
+        stats.motions += 1
         if not self.valid(b):
-            self.stats.blocked += 1
+            stats.blocked += 1
             return False, 1.0
         k = self.refine if refine is None else int(refine)
         nd = int(self.segment_count(a, b)) * k
-        order = self._orders.get(nd)
-        if order is None:
-            order = bisection_order(nd)
-            if len(self._orders) < 256:
-                self._orders[nd] = order
-        for j in order:
-            if not self.valid(self.interpolate(a, b, j / nd)):
-                self.stats.blocked += 1
-                return False, j / nd
-        if self.check_motion is not None and not self.check_motion(a, b):
-            self.stats.blocked += 1
-            return False, 0.5
+        order = _order(nd)
+        levels = order.levels if order.complete else order.chunks()
+        # valid() inlined: this loop is where the Python time per validity call goes
+        probe, key, cache, is_valid, budget = self._probe, self.key, self.cache, self._is_valid, self.budget
+        limited = budget.enforced and (budget.max_checks is not None or budget.deadline is not None)
+        for level in levels:
+            for j in level:
+                x = probe(a, b, j / nd)
+                if key is not None:
+                    kx = key(x)
+                    answer = cache.get(kx)
+                    if answer is None:
+                        if limited:
+                            budget.check(stats)
+                        stats.calls += 1
+                        answer = cache[kx] = bool(is_valid(x))
+                    else:
+                        stats.cache_hits += 1
+                else:
+                    if limited:
+                        budget.check(stats)
+                    stats.calls += 1
+                    answer = bool(is_valid(x))
+                if not answer:
+                    stats.blocked += 1
+                    return False, j / nd
+        if self.check_motion is not None:
+            stats.validator_motions += 1
+            if not self.check_motion(a, b):
+                stats.blocked += 1
+                return False, 0.5
         return True, None
 
 
