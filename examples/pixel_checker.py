@@ -8,7 +8,7 @@ leaves OMPL's ``DiscreteMotionValidator`` in place at one state per pixel
 Then it shortens copies of the same RRT path with OMPL's ``simplifyMax`` and
 with ptr_ompl's ``PostTriangularRewiring`` and ``TautDropIn``, and prints what
 each cost in validity-checker calls (counted in the checker, as a user would
-count them), the length it reached and whether the result passes ``path.check()``
+count them) and in milliseconds (the RRT row: its planning time), the length it reached and whether the result passes ``path.check()``
 (simplifyMax's does not always). Adding ptr_ompl took two lines, marked
 ``# ptr_ompl``.
 
@@ -20,6 +20,7 @@ x the column, y the row, as in the demo).
 import argparse
 import sys
 import tempfile
+import time
 from pathlib import Path
 
 from ompl import base as ob
@@ -77,10 +78,10 @@ def plan(env, start, goal, time_limit):
 
 
 def shorten(env, ss):
-    """Each method on its own copy of the RRT path: ``(name, calls, length, states, valid)`` rows."""
+    """Each method on its own copy of the RRT path: ``(name, calls, ms, length, states, valid)`` rows."""
     si = ss.getSpaceInformation()
     raw = ss.getSolutionPath()
-    rows = [("RRT", None, raw.length(), raw.getStateCount(), raw.check())]
+    rows = [("RRT", None, 1000.0 * ss.getLastPlanComputationTime(), raw.length(), raw.getStateCount(), raw.check())]
     methods = {
         "OMPL simplifyMax": lambda p: og.PathSimplifier(si).simplifyMax(p),
         "ptr_ompl PTR": lambda p: ptr_ompl.PostTriangularRewiring(si).rewire(p),
@@ -89,9 +90,11 @@ def shorten(env, ss):
     for name, run in methods.items():
         path = og.PathGeometric(raw)
         before = env.calls
+        start = time.perf_counter()
         run(path)
+        ms = 1000.0 * (time.perf_counter() - start)
         calls = env.calls - before
-        rows.append((name, calls, path.length(), path.getStateCount(), path.check()))
+        rows.append((name, calls, ms, path.length(), path.getStateCount(), path.check()))
     return rows
 
 
@@ -142,9 +145,9 @@ def main(argv=None):
     extent = ss.getStateSpace().getMaximumExtent()
     print(f"{image.name}: {env.width} x {env.height} px, seed {args.seed}, one pixel lookup per state, "
           f"motion resolution 1/{extent:.1f} of the extent (one state per pixel)")
-    print(f"{'method':22s}{'validity calls':>15s}{'length':>10s}{'states':>8s}  valid")
-    for name, calls, length, states, valid in rows:
-        print(f"{name:22s}{'-' if calls is None else calls:>15}{length:10.2f}{states:8d}  {valid}")
+    print(f"{'method':22s}{'validity calls':>15s}{'ms':>9s}{'length':>10s}{'states':>8s}  valid")
+    for name, calls, ms, length, states, valid in rows:
+        print(f"{name:22s}{'-' if calls is None else calls:>15}{ms:9.1f}{length:10.2f}{states:8d}  {valid}")
     # OMPL's simplifyMax may return a path its own check refuses (it warns "may slightly touch on an
     # invalid region"); that is OMPL's result, shown as it is. A ptr_ompl result must be valid.
     return 0 if all(valid for name, *_, valid in rows if not name.startswith("OMPL")) else 1

@@ -115,14 +115,15 @@ def test_algorithm_doc_examples_hold():
     assert result.stdout == "" and result.stderr == "", result.stdout + result.stderr
 
 
-PIXEL_ROW = re.compile(r"^(RRT|OMPL simplifyMax|ptr_ompl PTR|ptr_ompl TautDropIn) +(-|\d+) +([0-9.]+) +(\d+)  (\w+)$",
+PIXEL_ROW = re.compile(r"^(RRT|OMPL simplifyMax|ptr_ompl PTR|ptr_ompl TautDropIn) +(-|\d+) +([0-9.]+) +([0-9.]+) +(\d+)  (\w+)$",
                        re.MULTILINE)
 
 
 def test_pixel_checker_shortens_an_rrt_path_through_the_users_own_checker():
     result = run_example("pixel_checker.py", "--seed", "1")
-    rows = {name: (calls, float(length), int(states), valid == "True")
-            for name, calls, length, states, valid in PIXEL_ROW.findall(result.stdout)}
+    found = PIXEL_ROW.findall(result.stdout)
+    rows = {name: (calls, float(length), int(states), valid == "True") for name, calls, _, length, states, valid in found}
+    assert all(float(ms) > 0 for _, _, ms, _, _, _ in found), result.stdout      # each method's time is printed
     assert set(rows) == {"RRT", "OMPL simplifyMax", "ptr_ompl PTR", "ptr_ompl TautDropIn"}, result.stdout
     raw_length = rows["RRT"][1]
     for name, (calls, length, states, valid) in rows.items():
