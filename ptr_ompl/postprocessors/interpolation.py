@@ -15,9 +15,10 @@ in the path's direction, new states are made by the state space's own
 validator: where the space says its interpolation is not symmetric or its
 distance not a metric (``DubinsStateSpace``), they interpolate in the path's
 direction and compare every replacement's length before making it.
-:class:`VertexPulling` needs a symmetric metric space (R^n, SO(2) chains,
-SE(2), SE(3), Reeds-Shepp) and refuses any other with
-:class:`~ptr_ompl.errors.StateSpaceError`. When
+:class:`VertexPulling` tests every new segment in the path's direction (its
+backward sweeps through the reversed geometry) and takes a candidate path
+only where ``si.distance`` along it says it is shorter, so it needs neither
+symmetry nor the triangle inequality either. When
 ``si`` comes from :meth:`PolygonMap.simple_setup` the same algorithms run on
 the path's coordinates with linear interpolation and the map's exact tests
 (one GEOS predicate per segment, batched where the algorithm allows).
@@ -32,7 +33,6 @@ from typing import Any
 import numpy as np
 from ompl import base as ob
 
-from ..adapters import require
 from ..algorithms.midpoint import (
     DEFAULT_MAX_PASSES,
     DEFAULT_MIDPOINT_FRACTION,
@@ -215,12 +215,11 @@ class VertexPulling(PathPostProcessor):
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        A space whose distance and interpolation are symmetric and whose
-        distance is a metric (R^n, SO(2) chains, SE(2), SE(3), Reeds-Shepp);
-        any other (``DubinsStateSpace``) raises
-        :class:`~ptr_ompl.errors.StateSpaceError` naming the property it
-        lacks. A ``PolygonMap`` space is processed exactly on its
-        coordinates, with batched tests where the algorithm allows.
+        Any space with a motion validator (a Dubins car's too: every new
+        segment is tested in the path's direction and every candidate path
+        compared in ``si.distance`` along it). A ``PolygonMap`` space is
+        processed exactly on its coordinates, with batched tests where the
+        algorithm allows.
     clearance : float, keyword-only
         As for :class:`~ptr_ompl.PostTriangularRewiring` (polygon maps only).
     check_input : bool, keyword-only
@@ -272,8 +271,6 @@ class VertexPulling(PathPostProcessor):
                  dense_points: int | None = DEFAULT_DENSE_POINTS, dense_pairs: int = DEFAULT_DENSE_PAIRS,
                  max_checks: int | None = None, max_time: float | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
-        # its backward sweeps and chords assume a -> b is b -> a backwards, and its slides the triangle inequality
-        require(self.traits, "VertexPulling", symmetric_distance=True, symmetric_interpolate=True, metric=True)
         self.window = check_int(window, "window", 2, allow_none=True)
         self.max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)
         self.resolution = check_positive(resolution, "resolution", allow_none=True)
