@@ -23,9 +23,9 @@ base (steps of half a degree, nearest first) until valid; where no turn of
 the stretched arm fits (an arm longer than the map allows), it is bent into
 an arc of equal relative angles, ever more curved, and turned again. The goal
 is found by damped least-squares inverse kinematics for the tip at the map's
-goal, from a fixed set of seeded initial guesses (seed ``IK_SEED``); the first
-solution, in seed order, whose arm is valid and whose tip lies within
-``IK_TOLERANCE x reach`` of the goal is kept. A map with no valid start or goal
+goal, from a fixed set of seeded initial guesses (seed ``IK_SEED``): of the
+solutions whose arm is valid and whose tip lies within ``IK_TOLERANCE x reach``
+of the goal, the one nearest the start in joint space is kept. A map with no valid start or goal
 raises :class:`~ptr_ompl.errors.StateSpaceError` naming the map and what failed.
 """
 
@@ -283,7 +283,9 @@ class PlanarArm(RobotScene):
         candidates = np.flatnonzero(reached)
         ok = candidates[self.valid_rows(q[candidates])] if candidates.size else candidates
         if ok.size:
-            return q[ok[0]]
+            # the valid arm nearest the start (OMPL's distance: the sum of the joints' turns), first in seed order
+            turns = np.abs(wrap_angles(q[ok] - start)).sum(axis=1)
+            return q[ok[np.argmin(turns)]]
         raise self._no_arm("goal", f"inverse kinematics for the tip at {self.world.goal} from {IK_SEEDS} initial "
                                    f"guesses (seed {IK_SEED}) reached it from {candidates.size}, and each of those "
                                    "arms collides with an obstacle, leaves the map or crosses itself")
