@@ -99,6 +99,19 @@ def test_the_state_test_rejects_a_fold_and_the_self_rule_a_tip_on_the_base():
     assert pairwise_crossing(square[0]) and not pairwise_crossing(square[1])
 
 
+def test_the_state_test_rejects_an_arm_through_a_pinch_point():
+    for pinches, expected in (((), [True, True]), (((60.0, 30.0),), [False, True])):
+        world = PolygonMap(200, 100, [], (50, 30), (150, 30), pinches=pinches)
+        arm = PlanarArm(world, 5)
+        space, test = arm.make_space(), arm.make_state_test()
+        answers = []
+        for q in (STRAIGHT, [0.5, 0, 0, 0, 0]):               # along y = 30 through (60, 30), or above it
+            _si, state = state_of(space, q)
+            answers.append(test(state))
+        assert answers == expected
+        assert arm.valid_rows(np.array([STRAIGHT, [0.5, 0, 0, 0, 0]])).tolist() == expected
+
+
 def test_the_state_test_agrees_with_the_pairwise_rule_and_the_batch_test():
     # the base in the middle of an open map with one square: arms that hit it, cross themselves, or neither
     world = PolygonMap(400, 400, [[(250, 190), (270, 190), (270, 210), (250, 210)]], (200, 200), (300, 200))
