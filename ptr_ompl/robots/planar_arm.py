@@ -23,10 +23,13 @@ base (steps of half a degree, nearest first) until valid; where no turn of
 the stretched arm fits (an arm longer than the map allows), it is bent into
 an arc of equal relative angles, ever more curved, and turned again. The goal
 is found by damped least-squares inverse kinematics for the tip at the map's
-goal, from a fixed set of seeded initial guesses (seed ``IK_SEED``): of the
-solutions whose arm is valid and whose tip lies within ``IK_TOLERANCE x reach``
-of the goal, the one nearest the start in joint space is kept. A map with no valid start or goal
-raises :class:`~ptr_ompl.errors.StateSpaceError` naming the map and what failed.
+goal, from a fixed set of seeded initial guesses (seed ``IK_SEED``, most of
+them laid along the map's shortest path): of the solutions whose arm is valid
+and whose tip lies within ``IK_TOLERANCE x reach`` of the goal, the one nearest
+the start in joint space is kept. A map with no valid start or goal raises
+:class:`~ptr_ompl.errors.StateSpaceError` naming the map and what failed; the
+first test is whether the shortest free path to the goal is longer than the
+arm (map1 and map4 of the paper: 1444 px for a 224 px arm, 1075 px for 650).
 """
 
 from __future__ import annotations
