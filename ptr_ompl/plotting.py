@@ -6,7 +6,7 @@ functions draw on a given ``ax`` (or a new figure's axes), never touch pyplot's
 global state when saving, and return the artists they made.
 
 Run ``python -m ptr_ompl.plotting --out docs/figures`` to write one PNG per
-bundled map (``map1.png`` .. ``map4.png``).
+bundled map (``map1.png`` .. ``map4.png``, and ``workcell.png`` for the planar arm's map).
 """
 
 from __future__ import annotations
@@ -203,7 +203,7 @@ def save_map_figure(world, filename, *, paths=None, title=None):
 
 def main(argv=None):
     """Write ``<out>/<map>.png`` for bundled maps; the command behind ``docs/figures``."""
-    names = bundled_map_names()
+    names = bundled_map_names(robots=True)
     parser = argparse.ArgumentParser(prog="python -m ptr_ompl.plotting",
                                      description="Draw the bundled maps as PNG files.")
     parser.add_argument("--out", type=Path, default=Path("docs/figures"), help="output directory")

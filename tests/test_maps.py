@@ -1,4 +1,4 @@
-"""The bundled maps (maps/map1.json .. map4.json): shape, query, connectivity and canonical files."""
+"""The bundled maps (maps/map1.json .. map4.json, maps/workcell.json): shape, query, connectivity and canonical files."""
 
 import json
 import math
@@ -13,20 +13,27 @@ from ptr_ompl import PolygonMap, bundled_map_names, load_map
 from ptr_ompl.maps.loading import bundled_dir
 
 PAPER_MAPS = ["map1", "map2", "map3", "map4"]
+ROBOT_MAPS = ["workcell"]          # drawn for the planar arm of --robot arm N
 
 
 def test_the_four_paper_maps_are_bundled():
     assert set(PAPER_MAPS) <= set(bundled_map_names())
 
 
-@pytest.fixture(params=PAPER_MAPS)
+def test_robot_maps_are_listed_only_when_asked_so_the_defaults_stay_the_papers_four():
+    assert bundled_map_names() == PAPER_MAPS
+    assert bundled_map_names(robots=True) == PAPER_MAPS + ROBOT_MAPS
+    assert set(ROBOT_MAPS) <= set(bundled_map_names(images=True, robots=True))
+
+
+@pytest.fixture(params=PAPER_MAPS + ROBOT_MAPS)
 def world(request):
     return load_map(request.param)
 
 
 def test_size_step_and_name(world):
     assert (world.width, world.height, world.step) == (600.0, 600.0, 30.0)
-    assert world.name in PAPER_MAPS
+    assert world.name in PAPER_MAPS + ROBOT_MAPS
     assert world.description.strip(), "each bundled map says how it was designed"
 
 
@@ -102,3 +109,27 @@ def test_the_example_file_in_docs_maps_md_is_a_valid_map(tmp_path):
     assert world.name == "corridor" and len(world.obstacles) == 3
     assert set(json.loads(blocks[0])) == set(world.to_dict())   # the example uses every field
     assert not world.segment_free(world.start, world.goal)
+
+
+@pytest.mark.parametrize("links", [7, 10])
+def test_workcell_gives_the_arm_a_query_whose_straight_joint_motion_collides(links):
+    # the map's point for the arm: a valid start and goal, and no straight joint-space motion between them
+    from ompl import base as ob
+
+    from ptr_ompl.adapters.spaces import state_writer
+    from ptr_ompl.robots.planar_arm import PlanarArm
+
+    arm = PlanarArm(load_map("workcell"), links)
+    start, goal = arm.start_goal()
+    assert arm.valid_rows([start, goal]).all()
+    assert np.allclose(arm.tip_xy([goal])[0], load_map("workcell").goal, atol=1e-6)
+    space = arm.make_space()
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(arm.make_state_test())
+    si.setStateValidityCheckingResolution(0.01)           # OMPL's default, as the bench uses it
+    si.setup()
+    a, b, write = si.allocState(), si.allocState(), state_writer(space)
+    write(a, start)
+    write(b, goal)
+    assert si.isValid(a) and si.isValid(b)
+    assert not si.checkMotion(a, b)

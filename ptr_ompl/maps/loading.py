@@ -4,6 +4,8 @@
 ['map1', 'map2', 'map3', 'map4']
 >>> bundled_map_names(images=True)
 ['floorplan', 'map1', 'map2', 'map3', 'map4', 'maze']
+>>> bundled_map_names(robots=True)
+['map1', 'map2', 'map3', 'map4', 'workcell']
 >>> load_map("map3").name
 'map3'
 """
@@ -17,12 +19,16 @@ from ..errors import MapError
 from .map_file import read_map_json
 from .polygon_map import PolygonMap
 
-__all__ = ["BUNDLED_DIR", "IMAGE_MAP_SUFFIXES", "bundled_dir", "bundled_map_names", "load_map"]
+__all__ = ["BUNDLED_DIR", "IMAGE_MAP_SUFFIXES", "ROBOT_MAPS", "bundled_dir", "bundled_map_names", "load_map"]
 
 # Where the wheel puts the repository's maps/ folder (pyproject.toml's force-include).
 BUNDLED_DIR = "bundled_maps"
 # load_map hands these to maps.images
 IMAGE_MAP_SUFFIXES = (".yaml", ".yml", ".pgm", ".ppm", ".png")
+# Bundled maps drawn for robots other than a point (maps/workcell.json: the planar arm of ``--robot arm N``).
+# load_map finds them by name; bundled_map_names lists them only with robots=True, so the defaults of the
+# bench, the calibration and the studies (the paper's four maps) stay as they were.
+ROBOT_MAPS = ("workcell",)
 
 
 def bundled_dir():
@@ -33,14 +39,17 @@ def bundled_dir():
     return Path(__file__).resolve().parents[2] / "maps"  # a source checkout
 
 
-def bundled_map_names(images=False):
+def bundled_map_names(images=False, robots=False):
     """Names of the maps shipped with ptr_ompl, sorted: the paper's four (``["map1", ..., "map4"]``).
 
     With ``images=True`` also the image maps of ``maps/images/`` (a maze and a floor plan, loaded from
-    their ROS YAML through the JSON files beside them).
+    their ROS YAML through the JSON files beside them); with ``robots=True`` also the maps of
+    ``ROBOT_MAPS``, drawn for a robot that is not a point (``workcell``: the planar arm).
     """
     directory = bundled_dir()
     names = [p.stem for p in directory.glob("*.json")] if directory.is_dir() else []
+    if not robots:
+        names = [name for name in names if name not in ROBOT_MAPS]
     if images and (directory / "images").is_dir():
         names += [p.stem for p in (directory / "images").glob("*.json")]
     return sorted(names)
@@ -94,7 +103,7 @@ def _load_file_or_name(name_or_path):
                            f"{', '.join(IMAGE_MAP_SUFFIXES)}")
         if not path.is_file():
             raise MapError(f"map {text!r} is neither a bundled map "
-                           f"({', '.join(bundled_map_names(images=True)) or 'none'}) nor an existing file")
+                           f"({', '.join(bundled_map_names(images=True, robots=True)) or 'none'}) nor an existing file")
     data = read_map_json(path)
     if isinstance(data, dict) and "image" in data:
         from .images import load_image_source
