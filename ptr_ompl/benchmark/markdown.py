@@ -70,6 +70,9 @@ def _robot_lines(config):
     if config.get("not_applicable"):
         lines += ["", "What does not apply to this robot:", ""]
         lines += [f"* {item}" for item in config["not_applicable"]]
+    if config.get("skipped_maps"):
+        lines += ["", "Maps skipped (no valid start and goal for this robot):", ""]
+        lines += [f"* {name}: {reason}" for name, reason in config["skipped_maps"].items()]
     return lines
 
 

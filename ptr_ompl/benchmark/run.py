@@ -11,6 +11,8 @@ From Python::
 
     from ptr_ompl.benchmark import run_benchmark, format_tables
     result = run_benchmark(["map1", "map3"], trials=20, seed=0, jobs=2)
+    for name, reason in result["config"].get("skipped_maps", {}).items():
+        print(f"skipped {name}: {reason}")
     print(format_tables(result))
 
 ``result`` is the dict ``--json`` writes. Trial ``k`` uses seed ``seed + k``
@@ -36,7 +38,7 @@ from .report import format_tables, summarize_budget, summarize_map, write_csv
 from .setups import (CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot,
                      make_scene, robot_config)
 from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
-from ..errors import ParameterError
+from ..errors import ParameterError, StateSpaceError
 from ..robots import needs_map
 
 __all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json"]
@@ -223,8 +225,17 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     budgets = _budgets(budget)
     mapless = robot is not None and not needs_map(robot)
     worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
-    # every scene is built here once, so a bad kind, argument or query fails before any trial runs
-    scenes = {name: make_scene(world, robot) for name, world in worlds}
+    # every scene is built here once, so a bad kind, argument or query fails before any trial runs; a
+    # map in which the robot has no valid start and goal (an arm that cannot reach) is reported and skipped
+    scenes, skipped = {}, {}
+    for name, world in worlds:
+        try:
+            scenes[name] = make_scene(world, robot)
+        except StateSpaceError as error:
+            skipped[name] = str(error)
+    if skipped and not scenes:
+        raise StateSpaceError("; ".join(f"{name}: {reason}" for name, reason in skipped.items()))
+    worlds = [(name, world) for name, world in worlds if name in scenes]
     # a scene may recommend its own resolution (the Panda's: OMPL's 0.01 lets the hand move more than a
     # board's thickness between checked states); --resolution overrides it
     recommended = {getattr(scene, "resolution", None) for scene in scenes.values() if scene is not None}
@@ -258,6 +269,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
                                 rope_delta, simplify_time, wall), "maps": {}}
     result["config"].update(_setup_config(checker, resolution, robot, planner, budgets, chosen))
     result["config"].update(robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps))
+    result["config"]["skipped_maps"] = skipped
     for name, world in worlds:
         map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
         entry = summarize_map(map_runs, chosen, optimal[name])
@@ -458,6 +470,8 @@ def run_from_args(args):
                            simplify_time=args.simplify_time, keep_paths=args.figures is not None,
                            dask=args.dask, checker=args.checker, resolution=args.resolution, robot=args.robot,
                            planner=args.planner, budget=_cli_budget(args.budget))
+    for name, reason in result["config"].get("skipped_maps", {}).items():
+        print(f"skipped {name}: {reason}")
     print(format_tables(result))
     try:
         written = _write_outputs(result, args)

@@ -99,7 +99,7 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
     --------
     >>> import ptr_ompl
     >>> from ompl import base as ob
-from ompl import geometric as og
+    >>> from ompl import geometric as og
     >>> ss = ptr_ompl.load_map("map1").simple_setup()
     >>> simplify_solution(ss)
     Traceback (most recent call last):

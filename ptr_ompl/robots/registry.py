@@ -7,6 +7,7 @@ from collections.abc import Callable, Sequence
 from ..errors import ParameterError
 from .base import RobotScene
 from .planar import make_box, make_car
+from .planar_arm import make_planar_arm
 
 __all__ = ["ROBOT_KINDS", "ROBOT_USAGE", "MAPLESS_KINDS", "make_robot", "robot_args", "needs_map"]
 
@@ -17,8 +18,8 @@ ROBOT_KINDS: dict[str, Callable[..., RobotScene]] = {
     "car": make_car,
     "panda": lambda world, args: make_panda(args),
     "rod": lambda world, args: make_rod(args),
-    # ---- more kinds go here, with their import at the top:
-    # "arm": make_planar_arm,     # from .planar_arm import make_planar_arm   (branch planar-arm)
+    "arm": make_planar_arm,
+    # ---- more kinds go here, with their import at the top
 }
 # how each kind is called, for error messages and --help
 ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda [URDF]",
