@@ -209,20 +209,34 @@ class _SegmentTests:
 
     def __init__(self, connect_many, stats, budget):
         self.connect_many, self.stats, self.budget, self.known = connect_many, stats, budget, {}
+        self.unlimited = budget.unlimited     # then every batch is granted whole: skip the budget's bookkeeping
 
     def __call__(self, pairs):
         known = self.known
         new = [pair for pair in pairs if pair not in known]
-        if new:                  # nothing new (or a pass over 2 points) calls nothing
-            granted = self.budget.grant(len(new))
-            if granted:
-                self.stats.calls += 1
-                self.stats.checks += granted
-                results = self.connect_many(new[:granted])
-                if len(results) != granted:
-                    raise ValueError(f"connect_many returned {len(results)} results for {granted} pairs")
-                known.update(zip(new[:granted], results))
-        return [known.get(pair, False) for pair in pairs]
+        if not new:              # nothing new (or a pass over 2 points) calls nothing
+            return [known[pair] for pair in pairs]
+        count = len(new)
+        if self.unlimited:
+            granted = count
+            self.budget.used += count
+        else:
+            granted = self.budget.grant(count)
+            if not granted:
+                return [known.get(pair, False) for pair in pairs]
+            if granted < count:
+                new = new[:granted]
+        stats = self.stats
+        stats.calls += 1
+        stats.checks += granted
+        results = self.connect_many(new)
+        if len(results) != granted:
+            raise ValueError(f"connect_many returned {len(results)} results for {granted} pairs")
+        known.update(zip(new, results))
+        if granted == len(pairs):            # every pair was new (the usual batch): its answers, in order
+            return list(results)
+        get = known.get
+        return [get(pair, False) for pair in pairs]
 
 
 def _first_blocked(index, t, j, size, test):

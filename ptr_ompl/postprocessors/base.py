@@ -217,7 +217,8 @@ class PathPostProcessor:
         test = world.finite_segments_free      # xy was checked finite: skip the public checks per call
 
         def connect_many(pairs):
-            return test(xy[np.array(pairs, dtype=np.intp)], eps).tolist()
+            # take() rather than xy[index]: numpy's fancy indexing costs ~4 us more a call on a few pairs
+            return test(xy.take(np.array(pairs, dtype=np.intp), axis=0), eps).tolist()
 
         return connect_many
 
