@@ -82,7 +82,8 @@ from .dropin_walker import (Budget, BudgetExhausted, DiscreteWalker, DropInStats
                             tally)
 
 __all__ = ["taut_dropin", "MARGIN", "TOLERANCE", "MAX_SWEEPS", "BISECTIONS", "SAFETY", "JUMP_BISECTIONS", "DENSE",
-           "ROUNDS", "STANDOFF", "MIN_GAIN", "LONG_TESTS"]
+           "ROUNDS", "STANDOFF", "MIN_GAIN", "LONG_TESTS", "NONMETRIC_JUMP_BISECTIONS", "NONMETRIC_MAX_SWEEPS",
+           "NONMETRIC_DENSE"]
 
 # The rules' constants (issue 16, point 7: no user tunes them; the pure function takes them as keywords for
 # the tests only). Each comment says why it has its value.
@@ -110,6 +111,16 @@ MIN_GAIN = 5e-4       # share of the length: a corner whose merge would gain les
 STANDOFF = 0.5        # validator steps a backed-off motion keeps farther from the blocked state than the tight one:
                       # the checker's samples can miss a corner a tight motion clips between two of them. Used
                       # only where the space is a metric space (Heron's formula needs one); elsewhere 0: MARGIN
+# Where the space is no metric space (Dubins: no symmetry, no triangle inequality), a cheaper schedule. There a
+# free motion costs its length and a Dubins curve between two states on the legs of a corner is a new curve,
+# not a chord: the corner cuts cost 920-1080 validity calls a path (median, 10 RRT / RRTConnect paths) for a
+# 17-27% shorter result, twice simplifyMax's whole run (562 / 640); the jumps' bisection rounds another
+# 320-370. Without both (and with the long shortcuts) the result is still 4% shorter than simplifyMax's at
+# 0.75-0.8x its calls (python -m ptr_ompl.tools.dropin_spaces --space dubins --trials 30 --seed 0).
+NONMETRIC_JUMP_BISECTIONS = 0   # the farthest free probe is taken as it is: each bisection round costs a free motion
+NONMETRIC_MAX_SWEEPS = 0        # no corner cuts (above)
+NONMETRIC_DENSE = 2             # jumps from every second grid state: half the candidate states to build and as short
+                                # (measured: 51.7 / 57.1 against 51.8 / 57.5 with every state, RRT / RRTConnect)
 
 
 class _BlockedInput(ValueError):
@@ -226,6 +237,27 @@ def _jump_backoff(points, a, best, jb, t, walker, distance, margin, standoff):
     return standoff_backoff(g, lines, standoff * step, margin)
 
 
+class _Candidates:
+    """Step 1's candidate states: the path's own, and grid states of its segments built on first use (a galloping
+    search probes a few dozen of them; building every one cost an interpolation and a state each)."""
+
+    __slots__ = ("states", "where", "segs", "interpolate")
+
+    def __init__(self, states, where, segs, interpolate):
+        self.states, self.where, self.segs, self.interpolate = states, where, segs, interpolate
+
+    def __len__(self):
+        return len(self.states)
+
+    def __getitem__(self, u):
+        x = self.states[u]
+        if x is None:
+            k, j = self.where[u]
+            seg = self.segs[k]
+            x = self.states[u] = self.interpolate(seg.x, seg.y, j / seg.n)
+        return x
+
+
 def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, dense, safety, margin, *,
                     adjacent_known, jump_bisections=None, standoff=0.0):
     """Greedy galloping shortcuts over ``path``'s states and its segments' grid states every ``dense`` pieces.
@@ -233,16 +265,17 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
     Returns the new ``(path, segs)``; a jump between neighbouring candidates
     is a piece of the segment both lie on, a longer one a new tested motion.
     """
-    cand, where = [], []                         # where[u] = (segment index, grid index)
+    states, where = [], []                       # where[u] = (segment index, grid index)
     for k, seg in enumerate(segs):
-        cand.append(path[k])
+        states.append(path[k])
         where.append((k, seg.i0))
         if dense:
             for j in range(seg.i0 + dense, seg.i1, dense):
-                cand.append(interpolate(seg.x, seg.y, j / seg.n))
+                states.append(None)              # built when first used: most are never probed
                 where.append((k, j))
-    cand.append(path[-1])
+    states.append(path[-1])
     where.append((len(segs), None))
+    cand = _Candidates(states, where, segs, interpolate)
     kept = _greedy_shortcut(cand, walker, distance, set(), safety, adjacent_known=adjacent_known, margin=margin,
                             jump_bisections=jump_bisections, standoff=standoff)
     new_path, new_segs = [cand[kept[0]]], []
@@ -259,9 +292,9 @@ def _shortcut_round(path, segs, walker, distance, interpolate, segment_count, de
 
 
 def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=None,
-                margin=MARGIN, tolerance=TOLERANCE, max_sweeps=MAX_SWEEPS,
+                margin=MARGIN, tolerance=TOLERANCE, max_sweeps=None,
                 bisections=BISECTIONS, max_checks=None, max_time=None, safety=SAFETY,
-                rounds=ROUNDS, dense=DENSE, jump_bisections=JUMP_BISECTIONS,
+                rounds=ROUNDS, dense=None, jump_bisections=None,
                 standoff=STANDOFF, min_gain=MIN_GAIN, long_tests=LONG_TESTS, check_motion=None,
                 stats=None, probe=None, metric=True):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
@@ -277,13 +310,22 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     non-discrete motion validator); ``probe(a, b, t)`` gives a state for one
     validity test only (a reused scratch state; default ``interpolate``).
     ``metric=False`` (the space is no metric space: Dubins) turns the
-    standoff, whose distances to a line need one, into the ``margin`` alone. See the module docstring for the steps,
+    standoff, whose distances to a line need one, into the ``margin`` alone,
+    and makes the defaults of ``max_sweeps``, ``dense`` and
+    ``jump_bisections`` (None) the ``NONMETRIC_*`` constants, else
+    ``MAX_SWEEPS``, ``DENSE``, ``JUMP_BISECTIONS``. See the module docstring for the steps,
     budgets and what a colliding input gets (``ValueError``, or dropped).
     ``stats`` (a :class:`DropInStats`) is filled in.
     """
     stats = stats if stats is not None else DropInStats()
     if not metric:
         standoff = 0.0
+    if max_sweeps is None:
+        max_sweeps = MAX_SWEEPS if metric else NONMETRIC_MAX_SWEEPS
+    if dense is None:
+        dense = DENSE if metric else NONMETRIC_DENSE
+    if jump_bisections is None:
+        jump_bisections = JUMP_BISECTIONS if metric else NONMETRIC_JUMP_BISECTIONS
     budget = Budget(max_checks, max_time)
     walker = DiscreteWalker(is_valid, interpolate, segment_count, key, stats=stats, budget=budget,
                             check_motion=check_motion, probe=probe)
