@@ -61,6 +61,9 @@ The algorithm (:func:`taut_dropin`):
    every accepted motion (off by default: on the generated mazes it cost
    more calls than simplifyMax's total and still collided at 10x in every
    result; the standoff did not).
+   Where the space is no metric space (``metric=False``: Dubins) the
+   standoff is off, and so are step 2 and step 1's bisection (the
+   ``NONMETRIC_*`` constants): a cut there is a new curve costing its length.
 5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
    rounding); if one fails, the path of step 1 is returned.
 

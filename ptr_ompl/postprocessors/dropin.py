@@ -43,7 +43,8 @@ class TautDropIn(PathPostProcessor):
     backs off at least one grid piece and, where the space is a metric space
     (``space_traits(si).metric``: not Dubins), until its line lies half a
     validator step farther from the blocked state (the checker's samples can
-    miss an obstacle corner that a tight motion clips). It never returns a
+    miss an obstacle corner that a tight motion clips); where it is not, the
+    corner cuts and the jumps' bisection are off too (``NONMETRIC_*``). It never returns a
     longer path and keeps the start and goal states' values exactly. It
     always goes through ``si``, also on a polygon map (it ignores the polygon
     fast path).
