@@ -574,10 +574,10 @@ def test_car_spaces_walk_their_own_validators_states(kind):
 
 
 def test_metric_free_space_drops_the_standoff_and_the_dear_steps():
-    """Dubins is no metric space: the standoff (Heron's formula) is off there, and so are the corner cuts and the
-    jumps' bisection, with jumps from every second grid state (the NONMETRIC_* constants): taut_dropin runs as
-    with those keywords, and spends fewer calls than the metric schedule without the standoff; Reeds-Shepp is
-    a metric space and keeps them."""
+    """Dubins is no metric space: the standoff (Heron's formula) is off there, and so are the corner cuts, the
+    jumps' bisection and the cache, with jumps from every second grid state (the NONMETRIC_* constants):
+    taut_dropin runs as with those keywords, and spends fewer calls than the metric schedule without the
+    standoff; Reeds-Shepp is a metric space and keeps them."""
     from ptr_ompl.adapters.spaces import space_traits
     from ptr_ompl.algorithms.taut_dropin import NONMETRIC_DENSE, NONMETRIC_JUMP_BISECTIONS, NONMETRIC_MAX_SWEEPS
 
@@ -587,14 +587,15 @@ def test_metric_free_space_drops_the_standoff_and_the_dear_steps():
     count = lambda a, b: max(1, math.ceil(4 * math.dist(a, b)))
     free = lambda p: not (5.0 < p[0] < 7.0 and p[1] > 1.0)
     cheap = dict(standoff=0.0, max_sweeps=NONMETRIC_MAX_SWEEPS, dense=NONMETRIC_DENSE,
-                 jump_bisections=NONMETRIC_JUMP_BISECTIONS)
+                 jump_bisections=NONMETRIC_JUMP_BISECTIONS, key=None)
     runs = {}
     for label, options in (("metric-free", dict(metric=False)), ("cheap", cheap), ("standoff 0", dict(standoff=0.0)),
                            ("metric", {})):
         stats = DropInStats()
-        runs[label] = (taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=stats, **options),
-                       stats.calls)
-    assert runs["metric-free"] == runs["cheap"]
+        options.setdefault("key", lambda s: s)
+        runs[label] = (taut_dropin(pts, free, _lin, math.dist, count, stats=stats, **options), stats.calls,
+                       stats.cache_hits)
+    assert runs["metric-free"] == runs["cheap"] and runs["metric-free"][2] == 0 < runs["standoff 0"][2]
     assert runs["metric-free"][1] < runs["standoff 0"][1]
     assert runs["metric-free"] != runs["metric"]
 

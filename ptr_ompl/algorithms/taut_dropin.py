@@ -62,7 +62,7 @@ The algorithm (:func:`taut_dropin`):
    more calls than simplifyMax's total and still collided at 10x in every
    result; the standoff did not).
    Where the space is no metric space (``metric=False``: Dubins) the
-   standoff is off, and so are step 2 and step 1's bisection (the
+   standoff is off, and so are step 2, step 1's bisection and the cache (the
    ``NONMETRIC_*`` constants): a cut there is a new curve costing its length.
 5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
    rounding); if one fails, the path of step 1 is returned.
@@ -86,7 +86,7 @@ from .dropin_walker import (Budget, BudgetExhausted, DiscreteWalker, DropInStats
 
 __all__ = ["taut_dropin", "MARGIN", "TOLERANCE", "MAX_SWEEPS", "BISECTIONS", "SAFETY", "JUMP_BISECTIONS", "DENSE",
            "ROUNDS", "STANDOFF", "MIN_GAIN", "LONG_TESTS", "NONMETRIC_JUMP_BISECTIONS", "NONMETRIC_MAX_SWEEPS",
-           "NONMETRIC_DENSE"]
+           "NONMETRIC_DENSE", "NONMETRIC_CACHE"]
 
 # The rules' constants (issue 16, point 7: no user tunes them; the pure function takes them as keywords for
 # the tests only). Each comment says why it has its value.
@@ -124,6 +124,10 @@ NONMETRIC_JUMP_BISECTIONS = 0   # the farthest free probe is taken as it is: eac
 NONMETRIC_MAX_SWEEPS = 0        # no corner cuts (above)
 NONMETRIC_DENSE = 2             # jumps from every second grid state: half the candidate states to build and as short
                                 # (measured: 51.7 / 57.1 against 51.8 / 57.5 with every state, RRT / RRTConnect)
+NONMETRIC_CACHE = False         # no cache of answers: its hits come from walking pieces of tested motions again (the
+                                # cuts, the gate), and without cuts they were 8% of the calls, while a key a state
+                                # walked cost more CPU time than they saved: 0.87-0.88x the time without, at 1.08x
+                                # the calls (8 RRT and 8 RRTConnect paths, interleaved in one process, least of 5 runs)
 
 
 class _BlockedInput(ValueError):
@@ -316,7 +320,8 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
     standoff, whose distances to a line need one, into the ``margin`` alone,
     and makes the defaults of ``max_sweeps``, ``dense`` and
     ``jump_bisections`` (None) the ``NONMETRIC_*`` constants, else
-    ``MAX_SWEEPS``, ``DENSE``, ``JUMP_BISECTIONS``. See the module docstring for the steps,
+    ``MAX_SWEEPS``, ``DENSE``, ``JUMP_BISECTIONS``; and it drops the cache
+    (``key``) unless ``NONMETRIC_CACHE``. See the module docstring for the steps,
     budgets and what a colliding input gets (``ValueError``, or dropped).
     ``stats`` (a :class:`DropInStats`) is filled in.
     """
@@ -329,6 +334,8 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, key=N
         dense = DENSE if metric else NONMETRIC_DENSE
     if jump_bisections is None:
         jump_bisections = JUMP_BISECTIONS if metric else NONMETRIC_JUMP_BISECTIONS
+    if not metric and not NONMETRIC_CACHE:
+        key = None
     budget = Budget(max_checks, max_time)
     walker = DiscreteWalker(is_valid, interpolate, segment_count, key, stats=stats, budget=budget,
                             check_motion=check_motion, probe=probe)
