@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from ompl import base as ob
 
-from ptr_ompl import ParameterError, load_map
+from ptr_ompl import ParameterError, StateSpaceError, load_map
 from ptr_ompl.adapters.spaces import state_writer
 from ptr_ompl.benchmark import run_benchmark
 from ptr_ompl.benchmark.figures import write_figures
@@ -192,3 +192,31 @@ def test_the_batched_fine_recheck_agrees_with_ompls_discrete_validator(map1, rob
     verdicts = [setup.recheck(rows, 10) for rows in paths]
     assert verdicts == [ompl_verdict(rows) for rows in paths]
     assert True in verdicts and False in verdicts
+
+
+def test_panda_without_the_arm_extra_is_one_line_naming_it_and_exit_status_2():
+    # pybullet blocked as if it were not installed: the bench must say which extra to install
+    import subprocess
+    import sys
+
+    code = ("import sys; sys.modules['pybullet'] = None; from ptr_ompl.cli import main; "
+            "sys.exit(main(['bench', '--robot', 'panda', '--trials', '1']))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    lines = [line for line in out.stderr.splitlines() if line.strip()]
+    assert out.returncode == 2, out.stderr
+    assert len(lines) == 1 and "pip install 'ptr-ompl[arm]'" in lines[0], out.stderr
+
+
+@pytest.mark.parametrize("kind", ["panda", "rod"])
+def test_mapless_kinds_take_no_map_and_refuse_extra_words(kind):
+    with pytest.raises(ParameterError, match=kind):
+        make_robot(None, [kind, "a", "b"])
+    assert not registry.needs_map([kind])
+
+
+def test_an_arm_that_cannot_reach_skips_that_map_and_says_so():
+    result = run_benchmark(maps=["map1", "workcell"], trials=1, jobs=1, methods=["PTR"], robot=["arm", "3"])
+    assert set(result["maps"]) == {"workcell"}
+    assert "map1" in result["config"]["skipped_maps"] and "reach" in result["config"]["skipped_maps"]["map1"]
+    with pytest.raises(StateSpaceError, match="map1"):
+        run_benchmark(maps=["map1"], trials=1, jobs=1, methods=["PTR"], robot=["arm", "3"])
