@@ -28,8 +28,13 @@ def _figure_trial(entry):
     return None
 
 
-def save_paths_figure(world, run, filename, *, name):
-    """Two panels like the paper's figures: (a) RRT's raw path, (b) PTR's path over it."""
+def save_paths_figure(world, run, filename, *, name, units=None):
+    """Two panels like the paper's figures: (a) RRT's raw path, (b) PTR's path over it.
+
+    ``units`` names the unit of the lengths in the legend (default: the map's); a robot's path is drawn by
+    its scene's points (a car's centre, an arm's tip) while its length is in its own space (rad for an arm).
+    """
+    units = world.units if units is None else units
     from matplotlib.figure import Figure
 
     from ..plotting import plot_map, plot_path
@@ -39,12 +44,12 @@ def save_paths_figure(world, run, filename, *, name):
     left, right = figure.subplots(1, 2)
     rrt_length = run["RRT"]["length"]
     plot_map(world, left)
-    plot_path(paths["RRT"], left, label=f"RRT {rrt_length:.0f} {world.units}", **_RAW_STYLE)
+    plot_path(paths["RRT"], left, label=f"RRT {rrt_length:.4g} {units}", **_RAW_STYLE)
     left.set_title(f"(a) RRT, trial {run['trial']}")
     plot_map(world, right)
     plot_path(paths["RRT"], right, label="RRT", **_FAINT_STYLE)
     if paths.get("PTR") is not None:
-        plot_path(paths["PTR"], right, label=f"PTR {run['methods']['PTR']['length']:.0f} {world.units}", **_PTR_STYLE)
+        plot_path(paths["PTR"], right, label=f"PTR {run['methods']['PTR']['length']:.4g} {units}", **_PTR_STYLE)
     right.set_title("(b) RRT + PTR")
     for ax in (left, right):
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
@@ -90,7 +95,9 @@ def _finish(figure, ax, filename):
 
 
 def _reference_lines(ax, entry):
-    ax.axhline(entry["optimal_length"], color="k", linestyle="--", linewidth=0.8, label="exact optimum")
+    optimum = entry.get("optimal_length")
+    if optimum is not None and optimum == optimum:     # NaN (or null from --json): a robot's space has none
+        ax.axhline(optimum, color="k", linestyle="--", linewidth=0.8, label="exact optimum")
     taut = entry.get("homotopic_length_mean")
     if taut is not None and taut == taut:      # NaN (or null, read back from --json): no taut string
         ax.axhline(taut, color="grey", linestyle=":", linewidth=0.8, label="mean taut string of the raw paths")
@@ -188,7 +195,8 @@ def write_figures(result, directory):
         run = _figure_trial(entry)
         if run is not None and entry.get("map") is not None:
             world = PolygonMap.from_dict(entry["map"], source=name)
-            written.append(save_paths_figure(world, run, directory / f"{name}_paths.png", name=name))
+            written.append(save_paths_figure(world, run, directory / f"{name}_paths.png", name=name,
+                                             units=entry.get("units")))
         written.append(save_scatter_figure(entry, directory / f"{name}_scatter.png", name=name, planner=planner))
         written.append(save_calls_figure(entry, directory / f"{name}_calls.png", name=name, planner=planner,
                                          checker=checker))
