@@ -30,7 +30,7 @@ from ompl import base as ob
 
 from ..errors import StateSpaceError
 
-__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require"]
+__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid"]
 
 StateReader = Callable[[ob.State], tuple]
 StateWriter = Callable[[ob.State, Sequence[float]], None]
@@ -199,3 +199,24 @@ def require(traits: SpaceTraits, method: str, *, symmetric_distance: bool = Fals
         if needed and not getattr(traits, attribute):
             raise StateSpaceError(f"{method} needs {text}, which the space {traits.name} does not offer; "
                                   "use TautDropIn or PTR there")
+
+
+def rows_valid(si: ob.SpaceInformation, rows: Sequence[Sequence[float]],
+               write: StateWriter | None = None) -> bool:
+    """Whether the path through ``rows`` (state values) passes ``si``: its first state, then each motion in order.
+
+    ``write`` puts a row into a state (default: :func:`state_writer` of ``si``'s space). The states are
+    ``si``'s own (two are allocated and reused), so ``rows`` may come from another ``si`` of the same
+    kind of space: the way to re-check a path at another resolution.
+    """
+    write = state_writer(si.getStateSpace()) if write is None else write
+    a, b = si.allocState(), si.allocState()
+    write(a, rows[0])
+    if not si.isValid(a):
+        return False
+    for row in rows[1:]:
+        write(b, row)
+        if not si.checkMotion(a, b):
+            return False
+        a, b = b, a
+    return True

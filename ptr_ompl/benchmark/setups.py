@@ -32,7 +32,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters.setup import map_bounds
-from ..adapters.spaces import state_reader, state_writer
+from ..adapters.spaces import rows_valid, state_reader, state_writer
 from ..errors import ParameterError
 from ..robots import make_robot, robot_args
 
@@ -272,17 +272,7 @@ class BenchSetup:
         batch = self._batch_test()
         if batch is not None:
             return bool(np.all(batch(_discrete_states(si, rows))))
-        write = _set_xy if self.scene is None else state_writer(si.getStateSpace())
-        a, b = si.allocState(), si.allocState()
-        write(a, rows[0])
-        if not si.isValid(a):
-            return False
-        for row in rows[1:]:
-            write(b, row)
-            if not si.checkMotion(a, b):
-                return False
-            a, b = b, a
-        return True
+        return rows_valid(si, rows, _set_xy if self.scene is None else None)
 
 
 def _discrete_states(si, rows):

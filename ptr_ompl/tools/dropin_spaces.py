@@ -38,6 +38,7 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ..adapters import seed_ompl
+from .worlds import TimedCounter
 
 __all__ = ["SPACES", "build", "main", "run"]
 
@@ -51,20 +52,6 @@ BOX = (1.2, 0.4)
 DOOR_WALLS = ((7.0, 0.0, 7.5, 4.3), (7.0, 5.7, 7.5, 20.0), (13.0, 0.0, 13.5, 14.3), (13.0, 15.7, 13.5, 20.0))
 LINKS = 10
 CHAIN_BLOCKS = ((2.0, 3.0, 4.0, 12.0), (-6.0, -12.0, -3.0, -2.5))
-
-
-class Counted:
-    """A validity checker that counts its calls and the seconds spent inside it."""
-
-    def __init__(self, test):
-        self.test, self.calls, self.seconds = test, 0, 0.0
-
-    def __call__(self, state):
-        self.calls += 1
-        t = time.perf_counter()
-        ok = self.test(state)
-        self.seconds += time.perf_counter() - t
-        return ok
 
 
 def _disc_free(x, y):
@@ -204,7 +191,7 @@ def _measure(method, space, free, resolution, raw, fine, seed, repeats):
     best = None
     for _ in range(repeats):
         seed_ompl(seed)
-        checker = Counted(free)
+        checker = TimedCounter(free)
         si = _si(space, checker, resolution)
         path = og.PathGeometric(si, list(raw.getStates()))
         stats = None

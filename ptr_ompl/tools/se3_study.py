@@ -30,38 +30,20 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import seed_ompl, state_reader, state_writer
+from ..adapters import rows_valid, seed_ompl, state_reader, state_writer
+from .worlds import TimedCounter
 from ..benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
 from ..benchmark.trials import method_seed
 from ..errors import ParameterError, PtrOmplError, StateSpaceError
 from ..robots.rigid_body import RodThroughWindow
 
-__all__ = ["OMPL_SIMPLIFIERS", "PLANNERS", "TimedCounter", "format_report", "main", "run_study"]
+__all__ = ["OMPL_SIMPLIFIERS", "PLANNERS", "format_report", "main", "run_study"]
 
 PLANNERS = ("RRT", "RRTConnect")
 OMPL_SIMPLIFIERS = ("simplifyMax", "reduceVertices", "partialShortcutPath")
 TIME_LIMIT = 30.0          # seconds a planner may take per trial; a trial without an exact solution is skipped
 TARGETS = (("mean length", "length", statistics.fmean), ("median validity calls", "calls", statistics.median),
            ("median time", "seconds", statistics.median))
-
-
-class TimedCounter:
-    """A state test that counts its calls and the seconds spent inside it."""
-
-    def __init__(self, test):
-        self.test = test
-        self.calls = 0
-        self.seconds = 0.0
-
-    def __call__(self, state):
-        start = time.perf_counter()
-        ok = self.test(state)
-        self.seconds += time.perf_counter() - start
-        self.calls += 1
-        return ok
-
-    def reset(self):
-        self.calls, self.seconds = 0, 0.0
 
 
 def _space_information(scene, test, resolution):
@@ -78,17 +60,7 @@ def _valid_under(si, states):
 
 def _collides_at(fine, rows):
     """True when ``rows`` fail ``fine``'s checks (its first state, then checkMotion per segment)."""
-    write = state_writer(fine.getStateSpace())
-    a, b = fine.allocState(), fine.allocState()
-    write(a, rows[0])
-    if not fine.isValid(a):
-        return True
-    for row in rows[1:]:
-        write(b, row)
-        if not fine.checkMotion(a, b):
-            return True
-        a, b = b, a
-    return False
+    return not rows_valid(fine, rows)
 
 
 def _run_method(si, path, method):

@@ -4,11 +4,14 @@
 * :func:`fan_world`: the worst case of Algorithm 1's repeated passes.
 * :func:`plan_exact_path`: an RRT path planned with the exact checkers.
 * :func:`discrete_space_information`: a map behind OMPL's default discrete motion validator.
+* :class:`TimedCounter`: a validity test that counts its calls and the seconds spent in it (the studies'
+  cost, counted in the checker as a user would).
 """
 
 from __future__ import annotations
 
 import math
+import time
 
 import numpy as np
 from ompl import base as ob
@@ -19,7 +22,7 @@ from ..errors import ParameterError
 from ..maps import PolygonMap
 
 __all__ = ["DEFAULT_PLAN_TIME", "DEFAULT_RESOLUTION", "MIN_FAN", "THIN_WALL_GAP", "thin_wall_world", "fan_world",
-           "plan_exact_path", "discrete_space_information"]
+           "plan_exact_path", "discrete_space_information", "TimedCounter"]
 
 DEFAULT_PLAN_TIME = 2.0
 DEFAULT_RESOLUTION = 0.01        # OMPL's default validity-checking resolution (share of the maximum extent)
@@ -110,3 +113,22 @@ def discrete_space_information(world, resolution, checker=None):
     si.setStateValidityCheckingResolution(resolution)
     si.setup()
     return si
+
+
+class TimedCounter:
+    """A state test that counts its calls (``calls``) and the seconds spent inside it (``seconds``)."""
+
+    def __init__(self, test):
+        self.test = test
+        self.calls = 0
+        self.seconds = 0.0
+
+    def __call__(self, state):
+        start = time.perf_counter()
+        ok = self.test(state)
+        self.seconds += time.perf_counter() - start
+        self.calls += 1
+        return ok
+
+    def reset(self):
+        self.calls, self.seconds = 0, 0.0
