@@ -9,12 +9,13 @@
 
 from .paths import check_path_states, path_from_array, path_to_array, read_planar_path
 from .setup import MAX_SEED, make_simple_setup, map_bounds, seed_ompl
-from .spaces import SpaceTraits, require, rows_valid, space_traits, state_key, state_reader, state_writer
+from .spaces import (SpaceTraits, require, rows_valid, space_traits, state_key, state_reader, state_writer,
+                     states_valid)
 from .validators import PolygonMotionValidator, PolygonValidityChecker, polygon_map_of, polygon_validator_of
 
 __all__ = [
     "PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of",
     "check_path_states", "read_planar_path", "path_to_array", "path_from_array",
     "MAX_SEED", "seed_ompl", "map_bounds", "make_simple_setup",
-    "SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid",
+    "SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid",
 ]

@@ -30,7 +30,7 @@ from ompl import base as ob
 
 from ..errors import StateSpaceError
 
-__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid"]
+__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid"]
 
 StateReader = Callable[[ob.State], tuple]
 StateWriter = Callable[[ob.State, Sequence[float]], None]
@@ -199,6 +199,11 @@ def require(traits: SpaceTraits, method: str, *, symmetric_distance: bool = Fals
         if needed and not getattr(traits, attribute):
             raise StateSpaceError(f"{method} needs {text}, which the space {traits.name} does not offer; "
                                   "use TautDropIn or PTR there")
+
+
+def states_valid(si: ob.SpaceInformation, states: Sequence[ob.State]) -> bool:
+    """Whether every state passes ``si.isValid`` and every motion between neighbours ``si.checkMotion``, in order."""
+    return all(si.isValid(s) for s in states) and all(si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
 
 
 def rows_valid(si: ob.SpaceInformation, rows: Sequence[Sequence[float]],

@@ -119,7 +119,9 @@ STANDOFF = 0.5        # validator steps a backed-off motion keeps farther from t
 # not a chord: the corner cuts cost 920-1080 validity calls a path (median, 10 RRT / RRTConnect paths) for a
 # 17-27% shorter result, twice simplifyMax's whole run (562 / 640); the jumps' bisection rounds another
 # 320-370. Without both (and with the long shortcuts) the result is still 4% shorter than simplifyMax's at
-# 0.75-0.8x its calls (python -m ptr_ompl.tools.dropin_spaces --space dubins --trials 30 --seed 0).
+# 0.75-0.8x its calls (python -m ptr_ompl.tools.dropin_spaces --space dubins --trials 30 --seed 0). On the
+# bench's paper maps with a 20 px radius it is 1.9-2.6% longer than simplifyMax's at 0.68-0.78x its calls, and one
+# sweep of cuts made it shorter but at more calls than simplifyMax's (docs/results-spaces.md).
 NONMETRIC_JUMP_BISECTIONS = 0   # the farthest free probe is taken as it is: each bisection round costs a free motion
 NONMETRIC_MAX_SWEEPS = 0        # no corner cuts (above)
 NONMETRIC_DENSE = 2             # jumps from every second grid state: half the candidate states to build and as short

@@ -36,7 +36,7 @@ from pathlib import Path
 
 from .report import format_tables, summarize_budget, summarize_map, write_csv
 from .setups import (CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot,
-                     make_scene, robot_config)
+                     lengths_in_map, make_scene, robot_config)
 from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
 from ..errors import ParameterError, StateSpaceError
 from ..robots import needs_map
@@ -242,8 +242,7 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
     if given_resolution is None and len(recommended) == 1 and None not in recommended:
         given_resolution = recommended.pop()
     resolution = check_resolution(given_resolution)
-    in_map = {name: world is not None and (scenes[name] is None or getattr(scenes[name], "map_lengths", False))
-              for name, world in worlds}
+    in_map = {name: lengths_in_map(world, scenes[name]) for name, world in worlds}
     deltas = {name: _rope_delta(world, rope_delta) if in_map[name] else _given_rope_delta(rope_delta)
               for name, world in worlds}
     tasks = []

@@ -32,13 +32,13 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters.setup import map_bounds
-from ..adapters.spaces import rows_valid, state_reader, state_writer
+from ..adapters.spaces import rows_valid, state_reader, state_writer, states_valid
 from ..errors import ParameterError
-from ..robots import make_robot, robot_args
+from ..robots import RobotScene, make_robot, robot_args
 
 __all__ = ["CHECKERS", "DEFAULT_CHECKER", "DEFAULT_RESOLUTION", "DEFAULT_PLANNER", "RECHECK_FACTOR", "FINE_FACTOR",
            "planner_names", "check_checker", "check_planner", "check_robot", "check_resolution", "make_setup",
-           "make_scene", "planner_range", "robot_config", "make_planner", "solve"]
+           "make_scene", "lengths_in_map", "planner_range", "robot_config", "make_planner", "solve"]
 
 CHECKERS = ("exact", "si", "discrete", "raster")
 # checkers whose motions OMPL's DiscreteMotionValidator tests (at --resolution)
@@ -200,8 +200,7 @@ class BenchSetup:
     def _batch_test(self):
         """The scene's vectorized state test (built once), None without a scene or without one."""
         if self._batch is None and self.scene is not None:
-            make = getattr(self.scene, "make_batch_test", None)
-            self._batch = (make() if make is not None else None) or False
+            self._batch = self.scene.make_batch_test() or False
         return self._batch or None
 
     @property
@@ -229,8 +228,7 @@ class BenchSetup:
         """The ``(n, 2)`` points to draw for ``rows`` (the scene's ``tip_xy``; the point robot's own)."""
         if self.scene is None:
             return rows[:, :2]
-        tip = getattr(self.scene, "tip_xy", None)
-        return np.asarray(tip(rows), dtype=float) if tip is not None else rows[:, :2]
+        return np.asarray(self.scene.tip_xy(rows), dtype=float)
 
     def valid_own(self, path):
         """The path under the run's own checkers (``si.isValid``, ``si.checkMotion``); not counted as a cost."""
@@ -238,9 +236,7 @@ class BenchSetup:
         saved = (self.checker.calls, self.checker.seconds,
                  self.validator.checks if self.validator is not None else 0)
         try:
-            states = path.getStates()
-            ok = all(si.isValid(s) for s in states) and all(
-                si.checkMotion(a, b) for a, b in zip(states[:-1], states[1:]))
+            ok = states_valid(si, path.getStates())
         finally:
             self.checker.calls, self.checker.seconds = saved[0], saved[1]
             if self.validator is not None:
@@ -305,8 +301,14 @@ def make_scene(world, robot):
 
 def make_setup(world, checker=DEFAULT_CHECKER, resolution=DEFAULT_RESOLUTION, robot=None):
     """The :class:`BenchSetup` of one trial (``robot``: ``--robot``'s words, or a RobotScene, or None)."""
-    scene = robot if robot is None or hasattr(robot, "make_space") else make_scene(world, check_robot(robot))
+    scene = robot if robot is None or isinstance(robot, RobotScene) else make_scene(world, check_robot(robot))
     return BenchSetup(world, checker, resolution, scene)
+
+
+def lengths_in_map(world, scene):
+    """Whether a path's length is a length in ``world`` (the point robot's, a box's or car's centre): only then do
+    the map's optimum, its taut string and a rope delta of half a map step mean something."""
+    return world is not None and (scene is None or scene.map_lengths)
 
 
 def planner_range(scene, world):

@@ -276,7 +276,7 @@ def _taut_string_length(world, xy):
 def _run_trial(task):
     from ompl import util as ou
 
-    from .setups import BenchSetup, make_planner, planner_range, solve
+    from .setups import BenchSetup, lengths_in_map, make_planner, planner_range, solve
 
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     registry = _ptr_ompl_post_processors()
@@ -334,7 +334,7 @@ def _run_trial(task):
             result["paths"] = paths
         return result
     # the taut string and the optimum bound a path's length only where it is a length in the map
-    in_map = world is not None and (scene is None or getattr(scene, "map_lengths", False))
+    in_map = lengths_in_map(world, scene)
     result["homotopic_length"] = _taut_string_length(world, raw_xy) if in_map else math.nan
     for name in task.methods:
         try:

@@ -16,9 +16,9 @@ from ompl import geometric as og
 from ..adapters import check_path_states, state_key
 from ..algorithms import RewireStats
 from ..algorithms.dropin_walker import DropInStats
-from ..algorithms.options import check_budgets
+from ..algorithms.options import check_budgets, check_int
 from ..algorithms.taut_dropin import taut_dropin
-from ..errors import ParameterError, PathError, StateSpaceError
+from ..errors import PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["TautDropIn"]
@@ -78,17 +78,11 @@ class TautDropIn(PathPostProcessor):
             raise StateSpaceError(f"clearance {self.clearance:g}: TautDropIn tests states with si.isValid only; "
                                   "put the clearance in the validity checker")
         self.max_checks, self.max_time = check_budgets(max_checks, max_time)
-        if isinstance(recheck, bool) or not isinstance(recheck, int) or recheck < 1:
-            raise ParameterError(f"recheck {recheck!r} must be an integer >= 1 (1: the validator's own states only)")
-        self.recheck = recheck
-        # the one rule that depends on the space, read once (by the base class): the standoff's distances
-        # to a line need a metric
-        self._metric = self.traits.metric
+        self.recheck = check_int(recheck, "recheck", 1)        # 1: the validator's own states only
         self.dropin_stats = DropInStats()
 
     def rewire(self, path: og.PathGeometric) -> bool:
         """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
-        from ompl import geometric as og
         stats = RewireStats()
         self.last_stats = stats
         if not isinstance(path, og.PathGeometric):
@@ -125,7 +119,9 @@ class TautDropIn(PathPostProcessor):
         try:
             out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
                               key=state_key(si), max_checks=self.max_checks, max_time=self.max_time,
-                              safety=self.recheck, metric=self._metric, stats=dstats,
+                              # the one rule that depends on the space (read once by the base class): the
+                              # standoff's distances to a line and the dearer steps need a metric
+                              safety=self.recheck, metric=self.traits.metric, stats=dstats,
                               check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None

@@ -21,7 +21,6 @@ the path's direction) and whether it collides at 10x the resolution (a fresh
 from __future__ import annotations
 
 import argparse
-import itertools
 import statistics
 import sys
 import time
@@ -30,7 +29,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import rows_valid, seed_ompl, state_reader, state_writer
+from ..adapters import rows_valid, seed_ompl, state_reader, state_writer, states_valid
 from .worlds import TimedCounter
 from ..benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
 from ..benchmark.trials import method_seed
@@ -52,10 +51,6 @@ def _space_information(scene, test, resolution):
     si.setStateValidityCheckingResolution(resolution)
     si.setup()
     return si
-
-
-def _valid_under(si, states):
-    return all(si.isValid(s) for s in states) and all(si.checkMotion(a, b) for a, b in itertools.pairwise(states))
 
 
 def _collides_at(fine, rows):
@@ -138,7 +133,7 @@ def run_study(*, trials=None, seed=0, resolution=DEFAULT_RESOLUTION, time_limit=
                 calls, checker_seconds = counter.calls, counter.seconds
                 states = path.getStates()
                 rows = [read(s) for s in states]
-                valid = _valid_under(si, states)
+                valid = states_valid(si, states)
                 del states
                 out["methods"][method].append({
                     "length": path.length(), "calls": calls, "seconds": seconds, "checker_seconds": checker_seconds,
