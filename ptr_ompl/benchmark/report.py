@@ -382,8 +382,7 @@ def format_tables(result):
     """Every map's tables and targets line, and a legend, as one text block."""
     config = result["config"]
     planner = config.get("planner_name", "RRT")
-    ranges = config.get("planner_ranges")
-    step = ("map step" if not ranges or any(r is not None for r in ranges.values()) else "OMPL's default")
+    step = config.get("planner_range_text", "map step")       # a robot's: the map's step, the scene's, OMPL's
     head = (f"RRT (range = {step}, default goal bias)" if planner == "RRT" else
             f"{planner} (range = {step} where it has one, first exact solution)")
     checker = config.get("checker", "exact")

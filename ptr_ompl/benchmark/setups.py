@@ -354,6 +354,9 @@ def robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps):
         "planner": (f"ompl.geometric.{planner}, range = {range_text} where it has one, until its "
                     "first exact solution or the time limit"),
         "planner_ranges": ranges,
+        # the planner's range in the printed tables' heading, in a few words
+        "planner_range_text": ("OMPL's default" if not fixed else "map step" if range_text == "the map's step"
+                               else ", ".join(sorted({f"{r:g}" for r in fixed}))),
         "perturb_step": "perturbPath's stepSize = the planner's range (OMPL's simplify gives it none)",
         "not_applicable": not_applicable,
         "length_bounds": bounds,
