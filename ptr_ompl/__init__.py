@@ -15,7 +15,7 @@ and plotting load only when imported.
 
 from .errors import MapError, ParameterError, PathError, PtrOmplError, RobotError, StateSpaceError
 from .algorithms import (
-    RewireStats,
+    Stats,
     homotopic_shortest_path,
     homotopic_shortest_path_length,
     post_triangular_rewiring,
@@ -49,7 +49,7 @@ from .version import __version__  # noqa: F401  (ptr_ompl.__version__)
 __all__ = [
     "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError",
     "PolygonMap", "load_map", "bundled_map_names",
-    "RewireStats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
+    "Stats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
     "PolygonValidityChecker", "PolygonMotionValidator", "make_simple_setup",
     "path_to_array", "path_from_array", "seed_ompl",
     "shortest_path", "shortest_path_length",
@@ -58,3 +58,9 @@ __all__ = [
     "PathPostProcessor", "PostTriangularRewiring", "POST_PROCESSORS", "register_post_processor",
     "simplify_solution", "SimplifyResult",
 ]
+
+from .deprecation import moved_names as _moved_names  # noqa: E402
+
+__getattr__ = _moved_names(__name__, {
+    "RewireStats": ("ptr_ompl.Stats (the one stats record)", lambda: Stats),
+})

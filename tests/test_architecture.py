@@ -15,7 +15,7 @@ import ptr_ompl
 ROOT = Path(ptr_ompl.__file__).resolve().parent
 
 # Lowest first. A module may import its own layer and the ones below it.
-LAYERS = ["version", "errors", "algorithms", "maps", "adapters", "robots", "postprocessors", "plotting", "benchmark", "tools", "cli"]
+LAYERS = ["version", "errors", "deprecation", "algorithms", "maps", "adapters", "robots", "postprocessors", "plotting", "benchmark", "tools", "cli"]
 TOP = {"__init__", "__main__"}          # the package's own entry points may import any layer
 
 # The one upward import, on purpose: PolygonMap.simple_setup() builds an og.SimpleSetup with the

@@ -19,11 +19,12 @@ from ompl import util as ou
 
 from ptr_ompl import ParameterError, PolygonMap, path_from_array, path_to_array
 from ptr_ompl.adapters import seed_ompl
-from ptr_ompl.algorithms.budget import CheckBudget
+from ptr_ompl.algorithms.budget import Budget
 from ptr_ompl.algorithms.midpoint import bidirectional_interpolation, midpoint_interpolation
 from ptr_ompl.algorithms.options import check_budgets
 from ptr_ompl.algorithms.primitives import euclidean_distance_many, linear_interpolate_many
-from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
+from ptr_ompl.algorithms.stats import Stats
+from ptr_ompl.algorithms.rewiring import post_triangular_rewiring, post_triangular_rewiring_batched
 from ptr_ompl.algorithms.vertex_pulling import pull_vertices
 from ptr_ompl.benchmark.setups import make_setup
 from ptr_ompl.postprocessors import POST_PROCESSORS
@@ -62,7 +63,7 @@ class Counted:
 
 def run_pure(method, world, points, **budget):
     """``(result, segments tested, stats)`` of one pure algorithm on ``points``."""
-    test, stats = Counted(world), RewireStats()
+    test, stats = Counted(world), Stats()
     if method == "PTR":
         result = post_triangular_rewiring(points, test.can_connect, stats=stats, **budget)
     elif method == "PTR batched":
@@ -119,13 +120,13 @@ def test_pure_time_budgets_zero_and_huge(method):
 
 
 def test_check_budget_grants_what_is_left():
-    budget = CheckBudget(max_checks=5)
+    budget = Budget(5)
     assert [budget.grant(2), budget.grant(2), budget.grant(2), budget.grant(2)] == [2, 2, 1, 0]
     assert budget.used == 5 and budget.stopped == "max_checks"
-    exact = CheckBudget(max_checks=4)
+    exact = Budget(4)
     assert exact.grant(4) == 4 and exact.stopped == ""       # spending all of it is not running out
     ticks = iter([0.0, 0.5, 1.5])
-    timed = CheckBudget(max_time=1.0, clock=lambda: next(ticks))   # a fake clock: no real time is measured
+    timed = Budget(max_time=1.0, clock=lambda: next(ticks))   # a fake clock: no real time is measured
     assert timed.grant(3) == 3 and timed.grant(3) == 0 and timed.stopped == "max_time"
 
 
@@ -204,16 +205,23 @@ def test_post_processor_budgets(checker, name, raw_xy):
 
 
 def test_taut_dropin_reports_its_stop_in_last_stats(raw_xy):
-    _, processor, _ = process("discrete", "TautDropIn", raw_xy, max_checks=5)
-    assert processor.last_stats.stopped == "max_checks" == processor.dropin_stats.stopped
+    _, processor, _ = process("discrete", "TautDropIn", raw_xy, max_calls=5)
+    assert processor.last_stats.stopped == "max_calls" and processor.last_stats.validity_calls <= 5 + len(raw_xy)
+    with pytest.warns(DeprecationWarning, match="max_calls"):
+        _, old, _ = process("discrete", "TautDropIn", raw_xy, max_checks=5)     # its name before 0.2
+    assert old.last_stats.stopped == "max_calls"
+    assert old.last_stats.validity_calls == processor.last_stats.validity_calls
     _, processor, _ = process("discrete", "TautDropIn", raw_xy)
     assert processor.last_stats.stopped == ""
 
 
 @pytest.mark.parametrize("name", BUDGETED + ["TautDropIn"])
-@pytest.mark.parametrize("options", [dict(max_checks=-1), dict(max_checks=2.5), dict(max_checks=float("nan")),
+@pytest.mark.parametrize("options", [dict(count=-1), dict(count=2.5), dict(count=float("nan")),
                                      dict(max_time=-0.5), dict(max_time=float("nan")), dict(max_time="1")])
 def test_post_processors_reject_bad_budgets(name, options):
     si = WORLD.simple_setup().getSpaceInformation()
-    with pytest.raises(ParameterError, match="max_checks|max_time"):
-        POST_PROCESSORS[name](si, **options)
+    cls = POST_PROCESSORS[name]
+    unit = next(u for u in cls.budgets if u != "max_time")      # max_checks, or TautDropIn's max_calls
+    options = {unit if key == "count" else key: value for key, value in options.items()}
+    with pytest.raises(ParameterError, match=f"{unit}|max_time"):
+        cls(si, **options)

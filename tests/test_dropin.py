@@ -92,7 +92,7 @@ def check_result(si, path, processor=None):
     assert path_valid(si, path)
     assert path.length() <= before.length() + 1e-9
     assert np.array_equal(xy1[0], xy0[0]) and np.array_equal(xy1[-1], xy0[-1])
-    assert processor.last_stats.calls >= 0
+    assert processor.last_stats.validity_calls >= 0
 
 
 # -- the pure parts ----------------------------------------------------------------------------------------
@@ -292,7 +292,7 @@ def test_register_and_always_through_si():
     assert POST_PROCESSORS["TautDropIn"] is TautDropIn
 
 
-@pytest.mark.parametrize("budget", [dict(max_checks=1), dict(max_checks=40), dict(max_time=0.0)])
+@pytest.mark.parametrize("budget", [dict(max_calls=1), dict(max_calls=40), dict(max_time=0.0)])
 def test_budgets_stop_early_and_stay_valid(budget):
     world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
                        (10, 10), (90, 90), step=5.0)
@@ -305,7 +305,7 @@ def test_budgets_stop_early_and_stay_valid(budget):
     unlimited.rewire(full)
     processor = TautDropIn(si, **budget)
     check_result(si, path, processor)
-    assert processor.dropin_stats.stopped in ("max_checks", "max_time")
+    assert processor.last_stats.stopped in ("max_calls", "max_time")
     assert processor.dropin_stats.calls <= unlimited.dropin_stats.calls
 
 

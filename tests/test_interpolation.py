@@ -30,7 +30,8 @@ from ptr_ompl.algorithms.subsequence import shortest_subsequence
 from ptr_ompl.algorithms.vertex_pulling import DEFAULT_TOLERANCE, pull_vertices
 from ptr_ompl.postprocessors.interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
 from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
-from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring
+from ptr_ompl.algorithms.stats import Stats
+from ptr_ompl.algorithms.rewiring import post_triangular_rewiring
 from worlds import bounded_si, polyline_length, rrt_path, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)
@@ -91,7 +92,7 @@ class TestMidpointHandMade:
 
     @pytest.mark.parametrize("method", MIDPOINT_METHODS)
     def test_three_states_with_a_free_shortcut_lose_the_middle_one(self, method):
-        stats = RewireStats()
+        stats = Stats()
         path = method([(20.0, 90.0), (50.0, 99.0), (80.0, 90.0)], segment_test(WALL), stats=stats)
         assert path == [(20.0, 90.0), (80.0, 90.0)]
         assert stats.removed == 1 and stats.inserted == 0
@@ -100,7 +101,7 @@ class TestMidpointHandMade:
         # the chords at 1/2 (y = 54.5) and 1/4 (y = 76.75) of the legs cross the wall (top y = 80);
         # the one at 1/8 (y = 87.875) clears it
         start, top, goal = (20.0, 10.0), (50.0, 99.0), (80.0, 10.0)
-        stats = RewireStats()
+        stats = Stats()
         path = midpoint_interpolation([start, top, goal], segment_test(WALL), max_passes=1, stats=stats)
         assert path[:2] == [start, (46.25, 87.875)]
         assert WALL.path_free(path) and path[0] is start and path[-1] is goal
@@ -110,13 +111,13 @@ class TestMidpointHandMade:
     def test_the_halving_stops_at_the_resolution(self):
         # a vertex sitting on the wall's corner: no chord across it is free, whatever the share
         corner = [(20.0, 10.0), (45.0, 80.0), (55.0, 80.0), (80.0, 10.0)]
-        stats = RewireStats()
+        stats = Stats()
         assert midpoint_interpolation(corner, segment_test(WALL), stats=stats) == corner
         assert stats.passes == 1 and stats.inserted == 0
         assert midpoint_interpolation(corner, segment_test(WALL), tolerance=0.0) == corner
-        fine = RewireStats()
+        fine = Stats()
         midpoint_interpolation(corner, segment_test(WALL), resolution=0.01, stats=fine)
-        coarse = RewireStats()
+        coarse = Stats()
         midpoint_interpolation(corner, segment_test(WALL), resolution=20.0, stats=coarse)
         assert fine.checks > coarse.checks       # more halvings before giving up
 
@@ -291,12 +292,12 @@ OVER_THE_PEBBLE = [(10.0, 50.0), (20.0, 80.0), (35.0, 95.0), (50.0, 97.0), (65.0
 
 def pebble_geometry(stats=None):
     return Geometry(segment_test(PEBBLE), linear_interpolate, math.dist, None, linear_interpolate_many,
-                     euclidean_distance_many, stats if stats is not None else RewireStats())
+                     euclidean_distance_many, stats if stats is not None else Stats())
 
 
 def test_dense_jumps_cut_the_legs_and_jump_between_the_cuts():
     points = list(OVER_THE_PEBBLE)
-    stats = RewireStats()
+    stats = Stats()
     result = dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 400, 2)
     assert result is not None
     assert result[0] is points[0] and result[-1] is points[-1]
@@ -309,19 +310,19 @@ def test_dense_jumps_cut_the_legs_and_jump_between_the_cuts():
 def test_dense_jumps_keep_to_the_bound_and_the_limits():
     points = list(OVER_THE_PEBBLE)
     straight = math.dist(points[0], points[-1])
-    stats = RewireStats()
+    stats = Stats()
     # nothing can beat the straight line: no jump is hopeful, none is tested
     assert dense_jumps(points, pebble_geometry(stats), straight, 32, 400, 2) is None
     assert stats.checks == 0
     # jumps must pass more input points than there are
     assert dense_jumps(points, pebble_geometry(), polyline_length(points), 32, 400, len(points)) is None
     # at most dense_pairs tests
-    stats = RewireStats()
+    stats = Stats()
     dense_jumps(points, pebble_geometry(stats), polyline_length(points), 32, 3, 2)
     assert stats.checks <= 3 + len(points) + 6
     # a path with many points where a shorter path could pass: the step is skipped
     many = [(10.0 + 80.0 * k / 40, 50.0 + 30.0 * math.sin(math.pi * k / 40)) for k in range(41)]
-    stats = RewireStats()
+    stats = Stats()
     assert dense_jumps(many, pebble_geometry(stats), polyline_length(many), 32, 400, 2) is None
     assert stats.checks == 0
 
@@ -340,7 +341,7 @@ def test_shortest_subsequence_on_generated_worlds(case):
     world, points = case
     free = segment_test(world)
     eager = shortest_subsequence(points, free, window=None)
-    lazy_stats = RewireStats()
+    lazy_stats = Stats()
     lazy = shortest_subsequence(points, free, window=None, lazy=True, stats=lazy_stats)
     assert eager == lazy                                     # same choices, however tested
     _check_result(world, points, eager)
@@ -584,7 +585,7 @@ def test_the_arc_has_the_visibility_the_derivation_assumes():
 
 def test_bidirectional_passes_differ_from_forward_passes_as_derived():
     free = segment_test(PEBBLES)
-    forward_stats, both_stats = RewireStats(), RewireStats()
+    forward_stats, both_stats = Stats(), Stats()
     forward = midpoint_interpolation(ARC, free, stats=forward_stats, **NO_INTERPOLATION)
     both = bidirectional_interpolation(ARC, free, stats=both_stats, **NO_INTERPOLATION)
     assert forward == [ARC[0], ARC[3], ARC[5]]

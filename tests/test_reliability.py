@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from ompl import util as ou
 
-from ptr_ompl import ParameterError, PostTriangularRewiring, RewireStats, post_triangular_rewiring
+from ptr_ompl import ParameterError, PostTriangularRewiring, Stats, post_triangular_rewiring
 from ptr_ompl.adapters import path_from_array, path_to_array
 from ptr_ompl.tools.reliability import SIMPLIFIERS, VALIDATORS, trap
 from ptr_ompl.tools.scaling import dense_path, scaling
@@ -61,7 +61,7 @@ def test_fan_needs_n_minus_1_passes_and_meets_the_quadratic_bound(n):
     assert len(xy) == n
     assert world.segments_free(xy[:-1], xy[1:]).all()
     assert not world.segments_free(xy[:-3], xy[2:-1]).any()
-    stats = RewireStats()
+    stats = Stats()
     kept = post_triangular_rewiring(list(range(n)), lambda i, j: world.segment_free(xy[i], xy[j]), stats=stats)
     assert kept == [0, n - 1]
     assert stats.passes == n - 1

@@ -7,7 +7,8 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from ptr_ompl.algorithms.rewiring import RewireStats, post_triangular_rewiring, post_triangular_rewiring_batched
+from ptr_ompl.algorithms.stats import Stats
+from ptr_ompl.algorithms.rewiring import post_triangular_rewiring, post_triangular_rewiring_batched
 from worlds import polyline_length, worlds_with_paths
 
 
@@ -21,7 +22,7 @@ def never(a, b):
 
 @pytest.mark.parametrize("points", [[], [1], [1, 2]])
 def test_short_inputs_come_back_unchanged(points):
-    stats = RewireStats()
+    stats = Stats()
     assert post_triangular_rewiring(points, always, stats=stats) == points
     assert post_triangular_rewiring_batched(points, lambda pairs: [True] * len(pairs)) == points
     assert stats.checks == 0 and stats.passes == 0
@@ -32,7 +33,7 @@ def test_three_points_free_triangle_removes_the_middle():
 
 
 def test_blocked_everywhere_keeps_everything_and_takes_one_pass():
-    stats = RewireStats()
+    stats = Stats()
     assert post_triangular_rewiring(list(range(6)), never, stats=stats) == list(range(6))
     assert stats.passes == 1 and stats.checks == 4 and stats.removed == 0
 
@@ -60,7 +61,7 @@ def test_focus_stays_after_a_deletion_as_in_algorithm_1():
 def test_repeats_passes_until_nothing_changes():
     # Reaching 0 -> 4 needs a second pass: pass 1 leaves [0, 2, 4].
     free = {(0, 2), (2, 4), (0, 4)}
-    stats = RewireStats()
+    stats = Stats()
     result = post_triangular_rewiring([0, 1, 2, 3, 4], lambda a, b: (a, b) in free, stats=stats)
     assert result == [0, 4]
     assert stats.passes == 3 and stats.removed == 3
@@ -113,7 +114,7 @@ def test_batched_asks_for_each_segment_once_and_counts_what_it_asked(n, seed, p)
         asked.extend(pairs)
         return [oracle(i, j) for i, j in pairs]
 
-    stats = RewireStats()
+    stats = Stats()
     post_triangular_rewiring_batched(range(n), connect_many, stats=stats)
     assert len(asked) == len(set(asked)) == stats.checks
 
@@ -127,7 +128,7 @@ def test_batched_rejects_a_wrong_number_of_answers():
 @given(worlds_with_paths())
 def test_geometric_properties_on_generated_worlds(case):
     world, points = case
-    stats = RewireStats()
+    stats = Stats()
     result = post_triangular_rewiring(points, world.segment_free, stats=stats)
     assert result[0] == points[0] and result[-1] == points[-1]
     assert world.path_free(result)
@@ -146,7 +147,7 @@ def test_generated_worlds_leave_ptr_more_than_two_points():
 
 
 def test_batched_counts_no_call_for_a_pass_that_tests_nothing():
-    serial, batched = RewireStats(), RewireStats()
+    serial, batched = Stats(), Stats()
     assert post_triangular_rewiring([0, 1, 2], always, stats=serial) == [0, 2]
     assert post_triangular_rewiring_batched([0, 1, 2], lambda pairs: [True] * len(pairs), stats=batched) == [0, 2]
-    assert (batched.passes, batched.calls, batched.checks) == (serial.passes, 1, 1) == (2, 1, 1)
+    assert (batched.passes, batched.test_calls, batched.checks) == (serial.passes, 1, 1) == (2, 1, 1)

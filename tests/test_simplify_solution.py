@@ -86,16 +86,22 @@ def test_a_named_method_and_its_budgets_are_used():
     assert (result.method, result.stopped, result.changed) == ("PTR", "max_checks", False)
     assert solution_rows(ss).tolist() == before.tolist()
     ss2, _ = users_setup(seed=1)
-    budgeted = simplify_solution(ss2, max_checks=5)
-    assert budgeted.stopped == "max_checks" and budgeted.length_after <= budgeted.length_before
+    budgeted = simplify_solution(ss2, max_calls=5)
+    assert budgeted.stopped == "max_calls" and budgeted.length_after <= budgeted.length_before
+    ss3, _ = users_setup(seed=1)
+    with pytest.warns(DeprecationWarning, match="TautDropIn counts validity calls"):
+        old = simplify_solution(ss3, max_checks=5)       # the name TautDropIn's budget had before 0.2
+    assert (old.stopped, old.validity_calls, old.length_after) == ("max_calls", budgeted.validity_calls,
+                                                                   budgeted.length_after)
 
 
 @pytest.mark.parametrize("kwargs, message", [
     ({"method": "Shortcut"}, "method 'Shortcut' is not a registered post-processor"),
     ({"method": 3}, "method 3 is not a registered post-processor"),
     ({"method": "HomotopicShortestPath", "max_time": 1.0}, "takes no budget"),
+    ({"method": "PTR", "max_calls": 10}, "takes max_checks and max_time"),
     ({"max_checks": -1}, "max_checks -1 must be an integer >= 0"),
-], ids=["unknown", "not-a-name", "no-budget", "bad-budget"])
+], ids=["unknown", "not-a-name", "no-budget", "bad-budget", "other-unit"])
 def test_bad_options_raise_and_leave_the_path_as_it_was(kwargs, message):
     ss = rrt_path(WALL, seed=3)
     before = solution_rows(ss)

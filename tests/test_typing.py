@@ -50,7 +50,7 @@ def test_the_walk_finds_the_api():
     # functions, constructors, methods, properties and classmethods, and names inherited from the base class
     for expected in ("load_map", "TautDropIn.__init__", "TautDropIn.rewire", "PostTriangularRewiring.rewire",
                      "PolygonMap.bounds", "PolygonMap.from_file", "PolygonValidityChecker.isValid",
-                     "RewireStats.__init__", "register_post_processor"):
+                     "Stats.__init__", "register_post_processor"):
         assert expected in names
     assert not any(name.startswith("PathError.") for name in names)     # Exception's methods are not ours
 

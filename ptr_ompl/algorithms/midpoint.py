@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import math
 
-from .budget import CheckBudget
+from .budget import Budget
 from .options import check_fraction, check_int, check_positive, check_tolerance
 from .primitives import CountedConnect, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
-from .rewiring import RewireStats
+from .stats import Stats
 
 __all__ = [
     "DEFAULT_MIDPOINT_FRACTION",
@@ -121,14 +121,14 @@ def _interpolation_pass(path, space, resolution, fraction, stats, budget, backwa
 
 
 def _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                max_checks, max_time, stats, both_ways, symmetric, metric):
+                max_checks, max_time, stats, both_ways, symmetric, metric, budget=None):
     """The passes of the midpoint methods: forward only, or alternately forward and backward."""
     resolution = check_positive(resolution, "resolution", allow_none=True)
     fraction = check_fraction(fraction, "fraction")
     tolerance = check_tolerance(tolerance)
     max_passes = check_int(max_passes, "max_passes", 1)
-    stats = stats if stats is not None else RewireStats()
-    budget = CheckBudget(max_checks, max_time)
+    stats = stats if stats is not None else Stats()
+    budget = Budget(max_checks, max_time) if budget is None else budget
     path = list(points)
     space = _Space(CountedConnect(can_connect, stats, budget), interpolate, distance, bool(symmetric), bool(metric))
 
@@ -153,7 +153,7 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
 def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                            resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
                            tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES, max_checks=None,
-                           max_time=None, stats=None, symmetric=True, metric=True):
+                           max_time=None, stats=None, symmetric=True, metric=True, budget=None):
     """Shorten a path by post triangular processing of midpoint interpolation; return the new points.
 
     The method of Kang, Lim & Jung (Applied Sciences 11(18):8483, 2021). A pass
@@ -206,7 +206,7 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
         and no longer than the input.
     max_time : float or None, keyword-only
         Stop the same way after this many seconds (monotonic clock; None: no limit).
-    stats : RewireStats, optional, keyword-only
+    stats : Stats, optional, keyword-only
         Filled with passes, checks, removed and inserted points, and
         ``stopped`` when a budget ran out.
     symmetric : bool, keyword-only
@@ -219,6 +219,10 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
         shortcut is never longer than the piece it replaces. False: every
         replacement is compared with ``distance`` in the path's direction
         first and made only if it is no longer.
+    budget : Budget or None, keyword-only
+        A :class:`~ptr_ompl.algorithms.budget.Budget` of motion checks to
+        spend instead of one made from ``max_checks`` and ``max_time`` (a
+        post-processor passes the one of its call).
 
     Returns
     -------
@@ -241,13 +245,15 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
     []
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       max_checks, max_time, stats, both_ways=False, symmetric=symmetric, metric=metric)
+                       max_checks, max_time, stats, both_ways=False, symmetric=symmetric, metric=metric,
+                       budget=budget)
 
 
 def bidirectional_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
                                 resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
                                 tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES,
-                                max_checks=None, max_time=None, stats=None, symmetric=True, metric=True):
+                                max_checks=None, max_time=None, stats=None, symmetric=True, metric=True,
+                                budget=None):
     """Shorten a path by bidirectional interpolation; return the new points.
 
     The forward process is the pass of :func:`midpoint_interpolation`; the
@@ -266,5 +272,6 @@ def bidirectional_interpolation(points, can_connect, interpolate=linear_interpol
     [(0.0, 0.0), (2.0, 4.0), (4.0, 0.0)]
     """
     return _run_passes(points, can_connect, interpolate, distance, resolution, fraction, tolerance, max_passes,
-                       max_checks, max_time, stats, both_ways=True, symmetric=symmetric, metric=metric)
+                       max_checks, max_time, stats, both_ways=True, symmetric=symmetric, metric=metric,
+                       budget=budget)
 

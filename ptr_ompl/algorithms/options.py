@@ -59,11 +59,12 @@ def check_int(value, what, minimum, *, allow_none=False):
 
 
 
-def check_budgets(max_checks, max_time):
-    """``(max_checks, max_time)`` checked: an int >= 0 and a number >= 0 (not NaN; inf: unlimited), or None each.
+def check_budgets(max_count, max_time, name="max_checks"):
+    """``(max_count, max_time)`` checked: an int >= 0 and a number >= 0 (not NaN; inf: unlimited), or None each.
 
-    The budgets of every iterating post-processor (``max_checks``: segment
-    tests, ``max_time``: seconds); ``max_time`` comes back as a float.
+    The budgets of every iterating post-processor (``name``: ``max_checks``,
+    motion checks, or ``max_calls``, validity calls; ``max_time``: seconds);
+    ``max_time`` comes back as a float.
 
     >>> check_budgets(None, 0)
     (None, 0.0)
@@ -71,14 +72,18 @@ def check_budgets(max_checks, max_time):
     Traceback (most recent call last):
     ...
     ptr_ompl.errors.ParameterError: max_checks -1 must be an integer >= 0 or None
+    >>> check_budgets(2.5, None, "max_calls")
+    Traceback (most recent call last):
+    ...
+    ptr_ompl.errors.ParameterError: max_calls 2.5 must be an integer >= 0 or None
     >>> check_budgets(None, float("nan"))
     Traceback (most recent call last):
     ...
     ptr_ompl.errors.ParameterError: max_time nan must be a number of seconds >= 0 (not NaN) or None
     """
-    max_checks = check_int(max_checks, "max_checks", 0, allow_none=True)
+    max_count = check_int(max_count, name, 0, allow_none=True)
     if max_time is not None:
         if isinstance(max_time, bool) or not isinstance(max_time, numbers.Real) or not float(max_time) >= 0.0:
             raise ParameterError(f"max_time {max_time!r} must be a number of seconds >= 0 (not NaN) or None")
         max_time = float(max_time)
-    return max_checks, max_time
+    return max_count, max_time

@@ -100,7 +100,7 @@ def distance_each(distance):
 class CountedConnect:
     """Wraps ``can_connect`` so that every segment test is counted in ``stats`` and asked of ``budget``.
 
-    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.CheckBudget`, or None)
+    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.Budget`, or None)
     may refuse a test: it is then answered False (blocked) without running.
     """
 
@@ -113,14 +113,14 @@ class CountedConnect:
         if self.budget is not None and not self.budget.grant(1):
             return False
         self.stats.checks += 1
-        self.stats.calls += 1
+        self.stats.test_calls += 1
         return bool(self._can_connect(a, b))
 
 
 class Geometry:
     """The callables of one call, counting every segment test in ``stats``.
 
-    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.CheckBudget`, or None)
+    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.Budget`, or None)
     is asked before every test; the tests it refuses (a batch is cut to
     what is left) are answered False (blocked) without running.
     """
@@ -145,7 +145,7 @@ class Geometry:
         if self.budget is not None and not self.budget.grant(1):
             return False
         self.stats.checks += 1
-        self.stats.calls += 1
+        self.stats.test_calls += 1
         return bool(self._can_connect(a, b))
 
     def connect_many(self, points, pairs):
@@ -155,7 +155,7 @@ class Geometry:
         granted = count if self.budget is None else self.budget.grant(count)
         if granted == 0:
             return [False] * count
-        self.stats.calls += 1
+        self.stats.test_calls += 1
         self.stats.checks += granted
         result = [bool(x) for x in self._connect_many(points, list(pairs[:granted]))]
         if len(result) != granted:

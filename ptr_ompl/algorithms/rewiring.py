@@ -14,43 +14,19 @@ advances. Passes repeat until one deletes nothing.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass
-
-from .budget import CheckBudget
+from .budget import Budget
 from .primitives import Point
+from .stats import Stats
 
 __all__ = [
-    "RewireStats",
     "post_triangular_rewiring",
     "post_triangular_rewiring_batched",
 ]
 
 
-@dataclass
-class RewireStats:
-    """What one post-processing call did.
-
-    ``passes`` counts whole passes including the final one that changed
-    nothing; ``checks`` counts every segment test the algorithm evaluated
-    (speculative ones included); ``calls`` counts calls of the test function
-    (a vectorized call tests many segments); ``input_checks`` counts the tests
-    spent validating the input path; ``removed`` the states deleted;
-    ``stopped`` is ``"max_checks"`` or ``"max_time"`` when a budget cut the
-    run short (``""`` otherwise).
-    """
-
-    passes: int = 0
-    checks: int = 0
-    calls: int = 0
-    input_checks: int = 0
-    removed: int = 0
-    inserted: int = 0
-    stopped: str = ""
-
-
 def post_triangular_rewiring(points: Iterable[Point], can_connect: Callable[[Point, Point], bool], *,
                              max_checks: int | None = None, max_time: float | None = None,
-                             stats: RewireStats | None = None,
+                             stats: Stats | None = None, budget: Budget | None = None,
                              no_longer: Callable[[Point, Point, Point], bool] | None = None) -> list[Point]:
     """Shorten a polyline by Post Triangular Rewiring; return the kept points.
 
@@ -67,9 +43,13 @@ def post_triangular_rewiring(points: Iterable[Point], can_connect: Callable[[Poi
         deletion was tested, so it is valid at any point of a pass.
     max_time : float or None, keyword-only
         Stop the same way once this many seconds (monotonic clock) have passed.
-    stats : RewireStats, optional, keyword-only
+    stats : Stats, optional, keyword-only
         Filled with the number of passes, checks and deletions, and
         ``stopped`` when a budget ran out.
+    budget : Budget or None, keyword-only
+        A :class:`~ptr_ompl.algorithms.budget.Budget` of motion checks to
+        spend instead of one made from ``max_checks`` and ``max_time`` (a
+        post-processor passes the one of its call).
     no_longer : callable or None, keyword-only
         ``no_longer(a, b, c) -> bool``: the segment ``a``-``c`` is no longer
         than ``a``-``b``-``c``. Asked before ``can_connect`` (it costs no
@@ -99,8 +79,8 @@ def post_triangular_rewiring(points: Iterable[Point], can_connect: Callable[[Poi
     [0, 5, 1]
     """
     path = list(points)
-    stats = stats if stats is not None else RewireStats()
-    budget = CheckBudget(max_checks, max_time)
+    stats = stats if stats is not None else Stats()
+    budget = Budget(max_checks, max_time) if budget is None else budget
     modified = len(path) >= 3
     while modified:                      # Algorithm 1, line 1
         modified = False
@@ -114,7 +94,7 @@ def post_triangular_rewiring(points: Iterable[Point], can_connect: Callable[[Poi
                 stats.stopped = budget.stopped
                 return path
             stats.checks += 1
-            stats.calls += 1
+            stats.test_calls += 1
             if can_connect(path[t], path[t + 2]):
                 del path[t + 1]          # Algorithm 2: rewire child -> ancestor
                 stats.removed += 1
@@ -138,7 +118,7 @@ _RUN_MARGIN = 2
 def post_triangular_rewiring_batched(points: Sequence[Point],
                                      connect_many: Callable[[list[tuple[int, int]]], Sequence[bool]], *,
                                      max_checks: int | None = None, max_time: float | None = None,
-                                     stats: RewireStats | None = None) -> list[Point]:
+                                     stats: Stats | None = None, budget: Budget | None = None) -> list[Point]:
     """Post Triangular Rewiring with segment tests batched; same result as the serial version.
 
     ``connect_many(pairs)`` takes a list of ``(i, j)`` index pairs into
@@ -175,11 +155,11 @@ def post_triangular_rewiring_batched(points: Sequence[Point],
     [(0, 0), (4, 0)]
     """
     path = list(points)
-    stats = stats if stats is not None else RewireStats()
+    stats = stats if stats is not None else Stats()
     if len(path) < 3:
         return path
     index = list(range(len(path)))       # current path as indices into `points`
-    test = _SegmentTests(connect_many, stats, CheckBudget(max_checks, max_time))
+    test = _SegmentTests(connect_many, stats, Budget(max_checks, max_time) if budget is None else budget)
     first = True
     while True:
         stats.passes += 1
@@ -227,7 +207,7 @@ class _SegmentTests:
             if granted < count:
                 new = new[:granted]
         stats = self.stats
-        stats.calls += 1
+        stats.test_calls += 1
         stats.checks += granted
         results = self.connect_many(new)
         if len(results) != granted:

@@ -12,7 +12,7 @@ import math
 
 from .options import check_int
 from .primitives import Geometry
-from .rewiring import RewireStats
+from .stats import Stats
 
 __all__ = ["DEFAULT_WINDOW", "DEFAULT_MAX_PAIRS", "window_for", "subsequence_indices", "shorten",
            "shortest_subsequence"]
@@ -114,8 +114,8 @@ def shortest_subsequence(points, can_connect, distance=math.dist, *, window=DEFA
         batch. True: test with ``can_connect``, cheapest candidate first,
         skipping those that cannot beat the best found; same result, fewer
         tests (for slow tests such as OMPL's discrete motion validator).
-    stats : RewireStats, optional, keyword-only
-        Filled with checks, calls and removed points.
+    stats : Stats, optional, keyword-only
+        Filled with checks, test calls and removed points.
 
     Returns
     -------
@@ -132,7 +132,7 @@ def shortest_subsequence(points, can_connect, distance=math.dist, *, window=DEFA
     """
     window = check_int(window, "window", 2, allow_none=True)
     max_pairs = check_int(max_pairs, "max_pairs", 1, allow_none=True)
-    stats = stats if stats is not None else RewireStats()
+    stats = stats if stats is not None else Stats()
     geo = Geometry(can_connect, None, distance, connect_many, None, distance_many, stats)
     path, removed = shorten(list(points), geo, window_for(len(points), window, max_pairs), bool(lazy))
     stats.removed += removed

@@ -14,10 +14,10 @@ from __future__ import annotations
 
 import math
 
-from .budget import CheckBudget
+from .budget import Budget
 from .options import check_fraction, check_int, check_positive, check_tolerance
 from .primitives import Geometry, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
-from .rewiring import RewireStats
+from .stats import Stats
 from .dense_jumps import dense_jumps
 from .subsequence import DEFAULT_MAX_PAIRS, DEFAULT_WINDOW, shorten, window_for
 
@@ -233,7 +233,7 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
                   max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
                   tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
                   dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, max_checks=None, max_time=None, stats=None,
-                  symmetric=True):
+                  symmetric=True, budget=None):
     """Shorten a path by pulling its vertices toward the corners they bend around; return the new points.
 
     1. **Shortcut**: :func:`shortest_subsequence` over the input, every free
@@ -333,9 +333,13 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
         the input. The same input and budget give the same result.
     max_time : float or None, keyword-only
         Stop the same way after this many seconds (monotonic clock; None: no limit).
-    stats : RewireStats, optional, keyword-only
-        Filled with passes (sweeps), checks, calls, removed and inserted
+    stats : Stats, optional, keyword-only
+        Filled with passes (sweeps), checks, test calls, removed and inserted
         points, and ``stopped`` when a budget ran out.
+    budget : Budget or None, keyword-only
+        A :class:`~ptr_ompl.algorithms.budget.Budget` of motion checks to
+        spend instead of one made from ``max_checks`` and ``max_time`` (a
+        post-processor passes the one of its call).
 
     Returns
     -------
@@ -360,8 +364,8 @@ def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=
     max_sweeps = check_int(max_sweeps, "max_sweeps", 1)
     dense_points = check_int(dense_points, "dense_points", 2, allow_none=True)
     dense_pairs = check_int(dense_pairs, "dense_pairs", 1)
-    stats = stats if stats is not None else RewireStats()
-    budget = CheckBudget(max_checks, max_time)
+    stats = stats if stats is not None else Stats()
+    budget = Budget(max_checks, max_time) if budget is None else budget
     geo = Geometry(can_connect, interpolate, distance, connect_many, interpolate_many, distance_many, stats, budget)
     path = list(points)
     if len(path) < 3:

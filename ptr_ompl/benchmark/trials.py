@@ -221,7 +221,7 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None, step=No
         checks = stats.checks + stats.input_checks if stats is not None else None
     rows = setup.to_array(path)
     exact = setup.valid_exact(rows)
-    dropin = getattr(processor, "dropin_stats", None)
+    extras = stats.extras if stats is not None else None
     record = {
         "length": float(path.length()),
         "time_ms": 1000.0 * elapsed,
@@ -234,7 +234,7 @@ def _measure(setup, raw, name, task, registry, trial_seed, options=None, step=No
         "valid_own": setup.valid_own(path),
         "valid_exact": exact,
         "collides_10x": setup.collides_10x(rows),
-        "cache_hits": int(dropin.cache_hits) if dropin is not None else None,
+        "cache_hits": int(extras.cache_hits) if extras is not None else None,
     }
     if stats is not None:
         record["input_checks"] = int(stats.input_checks)
@@ -350,59 +350,31 @@ def _run_trial(task):
     return result
 
 
-def budget_methods(methods, registry=None):
-    """The methods among ``methods`` whose class accepts a ``max_checks`` keyword (``__init__`` or ``rewire``)."""
-    import inspect
+def budget_unit(cls):
+    """The count budget a post-processor class takes (``"max_checks"`` or ``"max_calls"``), None if it takes none."""
+    return next((unit for unit in cls.budgets if unit != "max_time"), None)
 
+
+def budget_methods(methods, registry=None):
+    """The methods among ``methods`` whose class takes a count budget (its ``budgets`` attribute)."""
     registry = _ptr_ompl_post_processors() if registry is None else registry
-    found = []
-    for name in methods:
-        cls = registry.get(name)
-        if cls is None:
-            continue
-        for function in (cls.__init__, cls.rewire):
-            try:
-                if "max_checks" in inspect.signature(function).parameters:
-                    found.append(name)
-                    break
-            except (TypeError, ValueError):
-                continue
-    return found
+    return [name for name in methods if name in registry and budget_unit(registry[name]) is not None]
 
 
 def _budget_sweep(setup, raw, task, registry):
-    """``{method: {budget: record}}`` for every method taking ``max_checks`` (budget "none": unlimited)."""
-    import inspect
-
+    """``{method: {budget: record}}`` for every method taking a count budget, in its own unit ("none": unlimited)."""
     sweep = {}
     for name in budget_methods(task.methods, registry):
-        in_init = "max_checks" in inspect.signature(registry[name].__init__).parameters
+        unit = budget_unit(registry[name])
         sweep[name] = {}
         for budget in task.budgets:
             key = "none" if budget is None else str(budget)
             try:
-                if in_init:
-                    record, _ = _measure(setup, raw, name, task, registry, task.seed, {"max_checks": budget})
-                else:
-                    record, _ = _measure(setup, raw, name, task, _RewireWith(registry, name, budget), task.seed)
+                record, _ = _measure(setup, raw, name, task, registry, task.seed, {unit: budget})
             except Exception as exc:  # noqa: BLE001 - reported like a method's error
                 record = {"error": f"{type(exc).__name__}: {exc}"}
             sweep[name][key] = record
     return sweep
-
-
-class _RewireWith(dict):
-    """A registry whose ``name`` passes ``max_checks`` to ``rewire`` instead of ``__init__``."""
-
-    def __init__(self, registry, name, budget):
-        super().__init__(registry)
-        cls = registry[name]
-
-        class Budgeted(cls):
-            def rewire(self, path):
-                return super().rewire(path, max_checks=budget)
-
-        self[name] = Budgeted
 
 
 def run_tasks(tasks, *, executor=None, progress=False):

@@ -10,6 +10,8 @@ collision).
 
 from __future__ import annotations
 
+import time
+
 import numpy as np
 
 from ompl import base as ob
@@ -17,7 +19,7 @@ from ompl import geometric as og
 
 from ..adapters import (SpaceTraits, check_path_states, path_from_array, polygon_validator_of, read_planar_path,
                         space_traits)
-from ..algorithms import RewireStats
+from ..algorithms import Stats
 from ..errors import PathError, StateSpaceError
 from ..maps import PolygonMap, check_clearance
 
@@ -136,11 +138,14 @@ class PathPostProcessor:
 
     name: str | None = None
     lazy_input_check = False
+    budgets: tuple[str, ...] = ()
+    """The budget keywords the class takes: ``("max_checks", "max_time")`` (motion checks), ``("max_calls",
+    "max_time")`` (validity calls) or ``()`` (it computes its path in one go)."""
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True) -> None:
         self._ctx = _PathContext(si, clearance)
         self.check_input = bool(check_input)
-        self.last_stats = RewireStats()
+        self.last_stats = Stats()
 
     @property
     def si(self) -> ob.SpaceInformation:
@@ -169,11 +174,19 @@ class PathPostProcessor:
 
         A path of 2 states is returned untouched (False); 0 or 1 states, NaN
         values, foreign states or (with ``check_input``) a colliding path raise
-        :class:`~ptr_ompl.errors.PathError`.
+        :class:`~ptr_ompl.errors.PathError`. ``last_stats`` says what the call did.
         """
-        ctx = self._ctx
-        stats = RewireStats()
+        stats = Stats(method=self.name or type(self).__name__)
         self.last_stats = stats
+        start = time.perf_counter()
+        changed = self._rewire(path, stats)
+        stats.seconds = time.perf_counter() - start
+        stats.changed = changed
+        stats.length_after = path.length()
+        return changed
+
+    def _rewire(self, path, stats):
+        ctx = self._ctx
         if not isinstance(path, og.PathGeometric):
             raise PathError(f"the path is a {type(path).__name__}, not an og.PathGeometric "
                             "(getSolutionPath() returns None when the planner found no solution)")
@@ -181,6 +194,7 @@ class PathPostProcessor:
         if n < 2:
             raise PathError(f"the path has {n} state(s); a path needs at least a start and a goal")
         xy = _read_path(ctx, path)
+        stats.length_before = path.length()
         lazy = self.check_input and xy is None and self.lazy_input_check and n >= 3
         if lazy:
             _check_input_states(ctx, path)

@@ -10,15 +10,17 @@ a polygon map.
 
 from __future__ import annotations
 
+import warnings
+
 from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters import check_path_states, state_key
-from ..algorithms import RewireStats
+from ..algorithms import DropInCounts
 from ..algorithms.dropin_walker import DropInStats
 from ..algorithms.options import check_budgets, check_int
 from ..algorithms.taut_dropin import taut_dropin
-from ..errors import PathError, StateSpaceError
+from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["TautDropIn"]
@@ -60,7 +62,7 @@ class TautDropIn(PathPostProcessor):
     safety against speed: every motion accepted is also walked on ``recheck``
     times the validator's states (``recheck=10`` tests what OMPL's re-check at
     a tenth of the resolution tests, at up to ten times the calls of each
-    accepted motion). ``max_checks`` (validity calls) and ``max_time``
+    accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its deprecated name) and ``max_time``
     (seconds): when a budget runs out the search stops, the pieces not yet
     tested are tested, and the best valid path so far is returned. The rules'
     constants are ``ptr_ompl.algorithms.taut_dropin``'s (``MARGIN``,
@@ -69,22 +71,31 @@ class TautDropIn(PathPostProcessor):
     """
 
     name = "TautDropIn"
+    budgets = ("max_calls", "max_time")
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
-                 max_checks: int | None = None, max_time: float | None = None, recheck: int = 1) -> None:
+                 max_calls: int | None = None, max_time: float | None = None, recheck: int = 1,
+                 max_checks: int | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
         if self.clearance > 0.0:
             # on a polygon map the base class would accept it, but every test here is si.isValid's
             raise StateSpaceError(f"clearance {self.clearance:g}: TautDropIn tests states with si.isValid only; "
                                   "put the clearance in the validity checker")
-        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
+        if max_checks is not None:
+            warnings.warn("TautDropIn(max_checks=...) is deprecated: TautDropIn counts validity calls, "
+                          "give them as max_calls", DeprecationWarning, stacklevel=2)
+            if max_calls is not None:
+                raise ParameterError("give max_calls only (max_checks is its deprecated name)")
+            max_calls = max_checks
+        self.max_calls, self.max_time = check_budgets(max_calls, max_time, "max_calls")
         self.recheck = check_int(recheck, "recheck", 1)        # 1: the validator's own states only
         self.dropin_stats = DropInStats()
 
     def rewire(self, path: og.PathGeometric) -> bool:
         """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
-        stats = RewireStats()
-        self.last_stats = stats
+        return super().rewire(path)
+
+    def _rewire(self, path, stats):
         if not isinstance(path, og.PathGeometric):
             raise PathError(f"the path is a {type(path).__name__}, not an og.PathGeometric")
         n = path.getStateCount()
@@ -92,6 +103,7 @@ class TautDropIn(PathPostProcessor):
             raise PathError(f"the path has {n} state(s); a path needs at least a start and a goal")
         si = self.si
         check_path_states(si, path)
+        stats.length_before = path.length()
         states = [si.cloneState(s) for s in path.getStates()]    # owned copies: no views into the path
         space = si.getStateSpace()
 
@@ -118,7 +130,7 @@ class TautDropIn(PathPostProcessor):
         custom = type(si.getMotionValidator()) not in _REPRODUCED
         try:
             out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
-                              key=state_key(si), max_checks=self.max_checks, max_time=self.max_time,
+                              key=state_key(si), max_checks=self.max_calls, max_time=self.max_time,
                               # the one rule that depends on the space (read once by the base class): the
                               # standoff's distances to a line and the dearer steps need a metric
                               safety=self.recheck, metric=self.traits.metric, stats=dstats,
@@ -126,9 +138,12 @@ class TautDropIn(PathPostProcessor):
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
         stats.checks = dstats.motions
-        stats.calls = dstats.calls
+        stats.validity_calls = dstats.calls
         stats.passes = dstats.sweeps
-        stats.stopped = dstats.stopped
+        stats.stopped = dstats.stopped and ("max_calls" if dstats.stopped == "max_checks" else dstats.stopped)
+        stats.extras = DropInCounts(phase_calls=dict(dstats.phase_calls), blocked=dstats.blocked,
+                                    cache_hits=dstats.cache_hits, sweeps=dstats.sweeps, cuts=dstats.cuts,
+                                    fallback=dstats.fallback, validator_motions=dstats.validator_motions)
         if len(out) == len(states) and all(a is b for a, b in zip(out, states)):
             return False
         new_path = og.PathGeometric(si, list(out))

@@ -100,6 +100,7 @@ class _MidpointFamily(PathPostProcessor):
     """Shared options and plumbing of the two midpoint-interpolation post-processors."""
 
     _algorithm: Callable[..., list[Any]] | None = None
+    budgets = ("max_checks", "max_time")
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
                  resolution: float | None = None, fraction: float = DEFAULT_MIDPOINT_FRACTION,
@@ -171,7 +172,7 @@ class MidpointInterpolation(_MidpointFamily):
 
     Attributes
     ----------
-    last_stats : RewireStats
+    last_stats : Stats
         After a call: passes, motion checks, states removed and inserted;
         ``stopped`` is ``"max_checks"`` or ``"max_time"`` if a budget ran out.
     """
@@ -257,12 +258,13 @@ class VertexPulling(PathPostProcessor):
 
     Attributes
     ----------
-    last_stats : RewireStats
+    last_stats : Stats
         After a call: sweeps (``passes``), motion checks and calls, states
         removed and inserted; ``stopped`` when a budget ran out.
     """
 
     name = "VertexPulling"
+    budgets = ("max_checks", "max_time")
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
                  window: int | None = DEFAULT_WINDOW, max_pairs: int | None = DEFAULT_MAX_PAIRS,

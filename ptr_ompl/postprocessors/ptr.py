@@ -57,13 +57,14 @@ class PostTriangularRewiring(PathPostProcessor):
 
     Attributes
     ----------
-    last_stats : RewireStats
+    last_stats : Stats
         After a call: passes, motion checks (``checks``, plus
         ``input_checks`` for the validation), states removed; ``stopped``
         is ``"max_checks"`` or ``"max_time"`` if a budget ran out.
     """
 
     name = "PTR"
+    budgets = ("max_checks", "max_time")
     lazy_input_check = True
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,

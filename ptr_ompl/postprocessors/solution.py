@@ -2,8 +2,8 @@
 
 from __future__ import annotations
 
-import inspect
 import time
+import warnings
 from dataclasses import dataclass
 
 from ompl import base as ob
@@ -53,13 +53,8 @@ def default_method(si: ob.SpaceInformation) -> str:
     return POLYGON_METHOD if polygon_validator_of(si) is not None else GENERIC_METHOD
 
 
-def _takes_budgets(cls: type) -> bool:
-    parameters = inspect.signature(cls).parameters
-    return "max_checks" in parameters and "max_time" in parameters
-
-
 def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time: float | None = None,
-                      max_checks: int | None = None) -> SimplifyResult:
+                      max_checks: int | None = None, max_calls: int | None = None) -> SimplifyResult:
     """Shorten ``ss``'s solution path in place with a ptr_ompl post-processor, as ``ss.simplifySolution()`` does with OMPL's.
 
     Parameters
@@ -76,8 +71,14 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
     max_time : float or None, keyword-only
         Seconds the method may spend (None: no limit); passed to the method.
     max_checks : int or None, keyword-only
-        Checks the method may spend (None: no limit): validity calls for
-        TautDropIn, motion checks for the others (README, "Budgets").
+        Motion checks the method may spend (None: no limit), for the methods
+        that test motions (PTR, the midpoint methods, VertexPulling).
+    max_calls : int or None, keyword-only
+        Validity calls the method may spend (None: no limit), for TautDropIn,
+        which calls ``si.isValid`` itself (README, "Budgets"). A budget in a
+        unit the method does not count raises ParameterError; ``max_checks``
+        given to a method that counts validity calls is taken as ``max_calls``
+        with a DeprecationWarning (its meaning before 0.2).
 
     Returns
     -------
@@ -109,16 +110,25 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
     if not isinstance(ss, og.SimpleSetup):
         raise ParameterError(f"ss must be an og.SimpleSetup, not {type(ss).__name__}")
     max_checks, max_time = check_budgets(max_checks, max_time)
+    max_calls, _ = check_budgets(max_calls, None, "max_calls")
     si = ss.getSpaceInformation()
     name = default_method(si) if method is None else method
     cls = POST_PROCESSORS.get(name) if isinstance(name, str) else None
     if cls is None:
         raise ParameterError(f"method {method!r} is not a registered post-processor; "
                              f"choose one of {sorted(POST_PROCESSORS)} or None")
-    budgets = {key: value for key, value in (("max_checks", max_checks), ("max_time", max_time)) if value is not None}
-    if budgets and not _takes_budgets(cls):
-        raise ParameterError(f"method {name!r} takes no budget ({', '.join(sorted(budgets))} given): "
-                             "it computes its path in one go")
+    budgets = {key: value for key, value in (("max_checks", max_checks), ("max_calls", max_calls),
+                                              ("max_time", max_time)) if value is not None}
+    if "max_checks" in budgets and "max_checks" not in cls.budgets and "max_calls" in cls.budgets:
+        warnings.warn(f"simplify_solution(max_checks=...) with {name}: {name} counts validity calls, give them as "
+                      "max_calls", DeprecationWarning, stacklevel=2)
+        if "max_calls" in budgets:
+            raise ParameterError("give max_calls only (max_checks is its deprecated name for this method)")
+        budgets["max_calls"] = budgets.pop("max_checks")
+    refused = sorted(set(budgets) - set(cls.budgets))
+    if refused:
+        takes = " and ".join(cls.budgets) if cls.budgets else "no budget: it computes its path in one go"
+        raise ParameterError(f"method {name!r} takes {takes} ({', '.join(refused)} given)")
     if not ss.haveSolutionPath():
         raise PathError("the setup has no solution path: call ss.solve() first (it found none, or was not run)")
     processor = cls(si, **budgets)  # type: ignore[arg-type]  # only the budgets, checked above
@@ -128,7 +138,6 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
     changed = processor.rewire(path)
     seconds = time.perf_counter() - t0
     stats = processor.last_stats
-    dropin = getattr(processor, "dropin_stats", None)
     return SimplifyResult(method=name, seconds=seconds, length_before=before, length_after=path.length(),
-                          changed=bool(changed), validity_calls=None if dropin is None else dropin.calls,
+                          changed=bool(changed), validity_calls=None if stats.extras is None else stats.validity_calls,
                           motion_checks=stats.checks + stats.input_checks, stopped=stats.stopped)

@@ -42,7 +42,7 @@ class HomotopicShortestPath(PathPostProcessor):
 
     Attributes
     ----------
-    last_stats : RewireStats
+    last_stats : Stats
         After a call: ``removed`` input states not in the result,
         ``inserted`` result states that were not in the input (corners the
         string bends at), ``passes`` 1. No motion checks are spent

@@ -14,7 +14,7 @@ import numpy as np
 from ompl import base as ob
 
 from ..adapters import path_from_array, path_to_array, seed_ompl
-from ..algorithms import RewireStats, post_triangular_rewiring
+from ..algorithms import Stats, post_triangular_rewiring
 from ..maps import load_map
 from ..postprocessors import PostTriangularRewiring
 from .worlds import DEFAULT_PLAN_TIME, DEFAULT_RESOLUTION, discrete_space_information, fan_world, plan_exact_path
@@ -90,7 +90,7 @@ def scaling(*, sizes=SCALING_SIZES, seed=DEFAULT_SEED, map_name="map1", time_lim
         for route, si in (("polygon (batched)", world.simple_setup().getSpaceInformation()),
                           ("si.checkMotion (serial)", _generic_si(world))):
             stats, seconds, kept = _time_rewire(si, dense)
-            rows.append(dict(n=n, route=route, passes=stats.passes, checks=stats.checks, calls=stats.calls,
+            rows.append(dict(n=n, route=route, passes=stats.passes, checks=stats.checks, calls=stats.test_calls,
                              input_checks=stats.input_checks, kept=kept, seconds=seconds))
     return rows
 
@@ -102,7 +102,7 @@ def worst_case(*, sizes=WORST_CASE_SIZES):
         world, points = fan_world(n)
         xy = np.asarray(points)
         _check_fan(world, xy)
-        serial = RewireStats()
+        serial = Stats()
         start = time.perf_counter()
         kept = post_triangular_rewiring(list(range(n)), lambda i, j: world.segment_free(xy[i], xy[j]), stats=serial)
         serial_seconds = time.perf_counter() - start
@@ -111,7 +111,7 @@ def worst_case(*, sizes=WORST_CASE_SIZES):
             raise AssertionError(f"fan {n}: PTR kept {len(kept)} / {kept_states} waypoints, expected 2")
         rows.append(dict(n=n, bound=(n - 1) * (n - 2) // 2, serial_passes=serial.passes, serial_checks=serial.checks,
                          serial_seconds=serial_seconds, batched_passes=stats.passes, batched_checks=stats.checks,
-                         batched_calls=stats.calls, batched_seconds=seconds))
+                         batched_calls=stats.test_calls, batched_seconds=seconds))
     return rows
 
 
