@@ -5,8 +5,10 @@
 * :mod:`.paths`: checks of a path's states and numpy conversion.
 * :mod:`.setup`: :func:`seed_ompl` and :func:`make_simple_setup`.
 * :mod:`.spaces`: what a state space offers (:func:`space_traits`), reading and writing its states.
+* :mod:`.counting`: :class:`CountingValidityChecker`, the one counting, timed validity checker.
 """
 
+from .counting import CountingValidityChecker
 from .paths import check_path_states, path_from_array, path_to_array, read_planar_path
 from .setup import MAX_SEED, make_simple_setup, map_bounds, seed_ompl
 from .spaces import (SpaceTraits, require, rows_valid, space_traits, state_key, state_reader, state_writer,
@@ -17,5 +19,6 @@ __all__ = [
     "PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of",
     "check_path_states", "read_planar_path", "path_to_array", "path_from_array",
     "MAX_SEED", "seed_ompl", "map_bounds", "make_simple_setup",
+    "CountingValidityChecker",
     "SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid",
 ]

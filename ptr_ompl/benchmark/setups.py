@@ -25,12 +25,12 @@ Validity checks done *for the report* (``valid_own``, the re-checks) never count
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
+from ..adapters.counting import CountingValidityChecker
 from ..adapters.setup import map_bounds
 from ..adapters.spaces import rows_valid, state_reader, state_writer, states_valid
 from ..errors import ParameterError
@@ -101,23 +101,6 @@ def check_resolution(resolution):
     if not ok or not 0 < resolution <= 1:
         raise ParameterError(f"resolution {resolution!r} must be a number in (0, 1] (share of the space's extent)")
     return float(resolution)
-
-
-class CountingValidityChecker(ob.StateValidityChecker):
-    """A state test that counts its calls and the seconds spent inside it (OMPL's counters are out of reach)."""
-
-    def __init__(self, si, test):
-        super().__init__(si)
-        self.test = test
-        self.calls = 0
-        self.seconds = 0.0
-
-    def isValid(self, state, clock=time.perf_counter):
-        self.calls += 1
-        start = clock()
-        valid = self.test(state)
-        self.seconds += clock() - start
-        return valid
 
 
 class ExactMotionValidator(ob.MotionValidator):
