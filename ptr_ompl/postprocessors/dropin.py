@@ -15,10 +15,10 @@ import warnings
 from ompl import base as ob
 from ompl import geometric as og
 
-from ..adapters import check_path_states, state_key
+from ..adapters import state_key
 from ..algorithms import DropInCounts
 from ..algorithms.dropin_walker import DropInStats
-from ..algorithms.options import check_budgets, check_int
+from ..algorithms.options import check_int
 from ..algorithms.taut_dropin import taut_dropin
 from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
@@ -71,6 +71,7 @@ class TautDropIn(PathPostProcessor):
     """
 
     name = "TautDropIn"
+    exact_route = False          # every test goes through si.isValid, also on a polygon map
     budgets = ("max_calls", "max_time")
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
@@ -87,24 +88,16 @@ class TautDropIn(PathPostProcessor):
             if max_calls is not None:
                 raise ParameterError("give max_calls only (max_checks is its deprecated name)")
             max_calls = max_checks
-        self.max_calls, self.max_time = check_budgets(max_calls, max_time, "max_calls")
+        self.max_calls, self.max_time = self._set_budgets(max_calls, max_time)
         self.recheck = check_int(recheck, "recheck", 1)        # 1: the validator's own states only
         self.dropin_stats = DropInStats()
 
-    def rewire(self, path: og.PathGeometric) -> bool:
-        """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
-        return super().rewire(path)
-
-    def _rewire(self, path, stats):
-        if not isinstance(path, og.PathGeometric):
-            raise PathError(f"the path is a {type(path).__name__}, not an og.PathGeometric")
-        n = path.getStateCount()
-        if n < 2:
-            raise PathError(f"the path has {n} state(s); a path needs at least a start and a goal")
+    def _run(self, core, path):
+        data = core.read_input(path)
+        stats, n = core.stats, data.n
+        stats.length_before = data.length
         si = self.si
-        check_path_states(si, path)
-        stats.length_before = path.length()
-        states = [si.cloneState(s) for s in path.getStates()]    # owned copies: no views into the path
+        states = [si.cloneState(s) for s in data.states]    # owned copies: no views into the path
         space = si.getStateSpace()
 
         def interpolate(a, b, t):              # a state the algorithm may keep (in the path): owned

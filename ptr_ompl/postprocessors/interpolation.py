@@ -31,8 +31,10 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 
+from ..adapters import CheckingCore
 from ..algorithms.midpoint import (
     DEFAULT_MAX_PASSES,
     DEFAULT_MIDPOINT_FRACTION,
@@ -40,7 +42,7 @@ from ..algorithms.midpoint import (
     bidirectional_interpolation,
     midpoint_interpolation,
 )
-from ..algorithms.options import check_budgets, check_fraction, check_int, check_positive, check_tolerance
+from ..algorithms.options import check_fraction, check_int, check_positive, check_tolerance
 from ..algorithms.primitives import euclidean_distance_many, linear_interpolate_many
 from ..algorithms.subsequence import DEFAULT_MAX_PAIRS, DEFAULT_WINDOW
 from ..algorithms.vertex_pulling import (
@@ -72,7 +74,7 @@ def _planar_callables(world, clearance):
     """Scalar and batched segment tests, interpolation and distance on a polygon map's (x, y) tuples."""
     motion_free = world.motion_free
     # The path was validated finite and interpolation keeps it so: the map's unchecked batch
-    # test (one GEOS call per batch) is safe, as in PathPostProcessor._polygon_connect_many.
+    # test (one GEOS call per batch) is safe, as in CheckingCore.connect_many.
     batch_free = world.finite_segments_free
 
     def can_connect(a, b):
@@ -111,23 +113,28 @@ class _MidpointFamily(PathPostProcessor):
         self.fraction = check_fraction(fraction, "fraction")
         self.tolerance = check_tolerance(tolerance)
         self.max_passes = check_int(max_passes, "max_passes", 1)
-        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
+        self.max_checks, self.max_time = self._set_budgets(max_checks, max_time)
 
-    def _options(self):
+    def _options(self, core):
         return {"resolution": self.resolution, "fraction": self.fraction, "tolerance": self.tolerance,
-                "max_passes": self.max_passes, "max_checks": self.max_checks, "max_time": self.max_time}
+                "max_passes": self.max_passes, "stats": core.stats, "budget": core.budget}
 
-    def _process_points(self, xy, stats):
-        planar = _planar_callables(self.world, self.segment_clearance)
-        result = type(self)._algorithm(_planar_points(xy), planar["can_connect"], planar["interpolate"],
-                                       planar["distance"], stats=stats, **self._options())
+    def _run_algorithm(self, *args, **kwargs):
+        algorithm = type(self)._algorithm
+        assert algorithm is not None, "a midpoint post-processor sets _algorithm"
+        return algorithm(*args, **kwargs)
+
+    def shorten_points(self, core: CheckingCore, xy: NDArray[np.float64]) -> NDArray[np.float64]:
+        planar = _planar_callables(core.world, core.segment_clearance)
+        result = self._run_algorithm(_planar_points(xy), planar["can_connect"], planar["interpolate"],
+                                     planar["distance"], **self._options(core))
         return np.array(result, dtype=float).reshape(-1, 2)
 
-    def _process_states(self, states, stats):
-        si, traits = self.si, self.traits
-        return type(self)._algorithm(list(states), si.checkMotion, _space_interpolate(si), si.distance,
-                                     stats=stats, symmetric=traits.symmetric_interpolate, metric=traits.metric,
-                                     **self._options())
+    def shorten_states(self, core: CheckingCore, states: list) -> list:
+        si, traits = core.si, core.traits
+        return self._run_algorithm(list(states), si.checkMotion, _space_interpolate(si), si.distance,
+                                   symmetric=traits.symmetric_interpolate, metric=traits.metric,
+                                   **self._options(core))
 
 
 class MidpointInterpolation(_MidpointFamily):
@@ -281,28 +288,27 @@ class VertexPulling(PathPostProcessor):
         self.max_sweeps = check_int(max_sweeps, "max_sweeps", 1)
         self.dense_points = check_int(dense_points, "dense_points", 2, allow_none=True)
         self.dense_pairs = check_int(dense_pairs, "dense_pairs", 1)
-        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
+        self.max_checks, self.max_time = self._set_budgets(max_checks, max_time)
 
-    def _options(self):
+    def _options(self, core):
         return {"window": self.window, "max_pairs": self.max_pairs, "resolution": self.resolution,
                 "fraction": self.fraction, "tolerance": self.tolerance, "max_sweeps": self.max_sweeps,
                 "dense_points": self.dense_points, "dense_pairs": self.dense_pairs,
-                "max_checks": self.max_checks, "max_time": self.max_time}
+                "stats": core.stats, "budget": core.budget}
 
-    def _process_points(self, xy, stats):
-        planar = _planar_callables(self.world, self.segment_clearance)
+    def shorten_points(self, core: CheckingCore, xy: NDArray[np.float64]) -> NDArray[np.float64]:
+        planar = _planar_callables(core.world, core.segment_clearance)
         can_connect, interpolate, distance = planar.pop("can_connect"), planar.pop("interpolate"), planar.pop("distance")
-        result = pull_vertices(_planar_points(xy), can_connect, interpolate, distance, stats=stats,
-                               **planar, **self._options())
+        result = pull_vertices(_planar_points(xy), can_connect, interpolate, distance, **planar, **self._options(core))
         return np.array(result, dtype=float).reshape(-1, 2)
 
-    def _process_states(self, states, stats):
-        si = self.si
+    def shorten_states(self, core: CheckingCore, states: list) -> list:
+        si = core.si
         # One motion check costs far more than a Python call here, so the shortcut steps test lazily.
         # symmetric=False: OMPL's Reeds-Shepp space says its interpolation is symmetric, but where two
         # curves tie a -> b and b -> a differ (tests/test_spaces_properties.py, draw 404): test forward only
         return pull_vertices(list(states), si.checkMotion, _space_interpolate(si), si.distance, lazy=True,
-                             stats=stats, symmetric=False, **self._options())
+                             symmetric=False, **self._options(core))
 
 
 register_post_processor("MidpointInterpolation", MidpointInterpolation)

@@ -2,10 +2,12 @@
 
 from __future__ import annotations
 
+import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 
+from ..adapters import CheckingCore
 from ..algorithms import post_triangular_rewiring, post_triangular_rewiring_batched
-from ..algorithms.options import check_budgets
 from .base import PathPostProcessor, register_post_processor
 
 __all__ = ["PostTriangularRewiring"]
@@ -70,24 +72,24 @@ class PostTriangularRewiring(PathPostProcessor):
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
                  max_checks: int | None = None, max_time: float | None = None) -> None:
         super().__init__(si, clearance=clearance, check_input=check_input)
-        self.max_checks, self.max_time = check_budgets(max_checks, max_time)
+        self.max_checks, self.max_time = self._set_budgets(max_checks, max_time)
 
-    def _process_points(self, xy, stats):
-        keep = post_triangular_rewiring_batched(range(len(xy)), self._polygon_connect_many(xy), stats=stats,
-                                                max_checks=self.max_checks, max_time=self.max_time)
+    def shorten_points(self, core: CheckingCore, xy: NDArray[np.float64]) -> NDArray[np.float64]:
+        keep = post_triangular_rewiring_batched(range(len(xy)), core.connect_many(xy), stats=core.stats,
+                                                budget=core.budget)
         return xy[keep]
 
-    def _process_states(self, states, stats):
-        si = self.si
+    def shorten_states(self, core: CheckingCore, states: list) -> list:
+        si = core.si
         no_longer = None
-        if not self.traits.metric:
+        if not core.traits.metric:
             # no triangle inequality (a Dubins car's space): a deletion must not lengthen the path
             distance = si.distance
 
             def no_longer(a, b, c):
                 return distance(a, c) <= distance(a, b) + distance(b, c)
-        return post_triangular_rewiring(states, si.checkMotion, stats=stats, max_checks=self.max_checks,
-                                        max_time=self.max_time, no_longer=no_longer)
+        return post_triangular_rewiring(states, si.checkMotion, stats=core.stats, budget=core.budget,
+                                        no_longer=no_longer)
 
 
 register_post_processor("PTR", PostTriangularRewiring)

@@ -2,8 +2,11 @@
 
 from __future__ import annotations
 
+import numpy as np
+from numpy.typing import NDArray
 from ompl import base as ob
 
+from ..adapters import CheckingCore
 from ..algorithms import homotopic_shortest_path
 from ..errors import StateSpaceError
 from .base import PathPostProcessor, register_post_processor
@@ -64,8 +67,10 @@ class HomotopicShortestPath(PathPostProcessor):
                 "touches corners; use clearance 0"
             )
 
-    def _process_points(self, xy, stats):
-        string = homotopic_shortest_path(self.world, xy)
+    def shorten_points(self, core: CheckingCore, xy: NDArray[np.float64]) -> NDArray[np.float64]:
+        stats, world = core.stats, core.world
+        assert world is not None          # the template calls this on the exact route only
+        string = homotopic_shortest_path(world, xy)
         before = {tuple(p) for p in xy.tolist()}
         after = {tuple(p) for p in string.tolist()}
         stats.passes = 1
@@ -73,8 +78,9 @@ class HomotopicShortestPath(PathPostProcessor):
         stats.inserted = sum(1 for p in string.tolist() if tuple(p) not in before)
         return string
 
-    def _process_states(self, states, stats):
-        raise StateSpaceError("HomotopicShortestPath works only on PolygonMap spaces")
+    def shorten_states(self, core: CheckingCore, states: list) -> list:
+        raise StateSpaceError("HomotopicShortestPath works only on PolygonMap spaces: si's checkers are not the exact "
+                              "polygon checkers of PolygonMap.simple_setup (any more)")
 
 
 register_post_processor("HomotopicShortestPath", HomotopicShortestPath)
