@@ -18,7 +18,6 @@ from hypothesis import HealthCheck, given, settings
 from ompl import util as ou
 
 from ptr_ompl import ParameterError, PolygonMap, path_from_array, path_to_array
-from ptr_ompl.adapters import seed_ompl
 from ptr_ompl.algorithms.budget import Budget
 from ptr_ompl.algorithms.midpoint import bidirectional_interpolation, midpoint_interpolation
 from ptr_ompl.algorithms.options import check_budgets
@@ -28,8 +27,7 @@ from ptr_ompl.algorithms.rewiring import post_triangular_rewiring, post_triangul
 from ptr_ompl.algorithms.vertex_pulling import pull_vertices
 from ptr_ompl.benchmark.setups import make_setup
 from ptr_ompl.postprocessors import POST_PROCESSORS
-from ptr_ompl.tools.worlds import plan_exact_path
-from worlds import polyline_length, worlds_with_paths
+from worlds import polyline_length, rrt_path, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
@@ -156,9 +154,8 @@ WORLD = PolygonMap(200, 200, [[(40, 0), (50, 0), (50, 160), (40, 160)], [(90, 40
 
 @pytest.fixture(scope="module")
 def raw_xy():
-    seed_ompl(3)
-    xy = plan_exact_path(WORLD, time_limit=5.0)
-    assert xy is not None and len(xy) > 10
+    xy = path_to_array(rrt_path(WORLD, 3, time_limit=5.0).getSolutionPath())
+    assert len(xy) > 10
     return xy
 
 

@@ -19,10 +19,9 @@ from ompl import util as ou
 from ptr_ompl import PathError, PolygonMap, path_from_array, path_to_array
 from ptr_ompl.algorithms.dropin_walker import DropInStats, bisection_order, line_distance, standoff_backoff
 from ptr_ompl.algorithms.taut_dropin import taut_dropin
+from ptr_ompl.maps.raster import maze_grid
 from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
-from ptr_ompl.tools.dropin_study import make_maze
-from ptr_ompl.tools.worlds import discrete_space_information
-from worlds import bounded_si, path_valid
+from worlds import bounded_si, discrete_space_information, path_valid
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 
@@ -356,8 +355,7 @@ def maze_si(free):
 @settings(max_examples=6, deadline=None)
 @given(seed=st.integers(0, 10_000))
 def test_raster_mazes(seed):
-    rng = np.random.default_rng(seed)
-    free = make_maze(4, 12, rng)
+    free = ~maze_grid(4, corridor=12, wall=12, seed=seed)        # 108 px, the cells' centres at 18 + 24 k
     si = maze_si(free)
     c = 1.5 * 12
     goal = (free.shape[1] - c, free.shape[0] - c)
@@ -457,18 +455,16 @@ def test_r3_slab_with_hole(seed):
 def test_ptr_lazy_validation_same_result_fewer_calls():
     from ptr_ompl import PostTriangularRewiring
     from ptr_ompl.algorithms import post_triangular_rewiring
-    from ptr_ompl.tools.dropin_study import counted_space_information
 
     world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
                        (10, 10), (90, 90), step=5.0)
-    si, counter = counted_space_information(world)
+    si = discrete_space_information(world, 0.01)
     xy = path_to_array(plan(exact_si(world), world.start, world.goal, 3))
     path = path_from_array(si, xy)
     states = path.getStates()
     expected = post_triangular_rewiring(list(range(len(states))),
                                         lambda i, j: si.checkMotion(states[i], states[j]))
     del states
-    counter.calls = 0
     ptr = PostTriangularRewiring(si)
     ptr.rewire(path)
     assert np.array_equal(path_to_array(path), xy[expected])       # exactly Algorithms 1-2

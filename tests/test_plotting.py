@@ -162,7 +162,7 @@ def test_bundled_map_draws_every_obstacle(ax):
 
 
 def test_importing_ptr_ompl_and_plotting_does_not_import_matplotlib():
-    code = ("import sys, ptr_ompl, ptr_ompl.plotting, ptr_ompl.tools.calibration; "
+    code = ("import sys, ptr_ompl, ptr_ompl.plotting; "
             "print('matplotlib' in sys.modules)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True).stdout
     assert out.strip() == "False"

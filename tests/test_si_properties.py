@@ -29,9 +29,8 @@ from ompl import util as ou
 
 from ptr_ompl import POST_PROCESSORS, StateSpaceError
 from ptr_ompl.benchmark.setups import make_setup
-from ptr_ompl.tools.worlds import discrete_space_information
 from worlds import (POLYGON_ONLY, SHARE_SAMPLE, Case, blocked_world, check_every_post_processor, check_hard,
-                    property_settings, sample, seeded)
+                    discrete_space_information, property_settings, sample, seeded)
 
 ou.setLogLevel(ou.LogLevel.LOG_NONE)
 

@@ -1,4 +1,6 @@
-"""Hypothesis strategies for the tests: random polygon worlds and valid paths in them."""
+"""The tests' one fixture module: hypothesis strategies of random worlds and valid paths in them, the OMPL set-ups
+the tests share (:func:`bounded_si`, :func:`discrete_space_information`, :func:`rrt_path`) and the properties every
+post-processor promises on any si (:func:`check_every_post_processor`)."""
 
 import math
 
@@ -352,6 +354,16 @@ def bounded_si(space, dim, high, checker=lambda state: True, *, resolution=None,
         si.setStateValidityCheckingResolution(resolution)
     if setup:
         si.setup()
+    return si
+
+
+def discrete_space_information(world, resolution):
+    """R^2 over ``world``, ``world.is_free`` behind OMPL's default discrete motion validator at ``resolution``, set
+    up: the bench's ``--checker discrete`` (:func:`ptr_ompl.benchmark.setups.make_setup`), as a user's script has it."""
+    from ptr_ompl.benchmark.setups import make_setup
+
+    si = make_setup(world, "discrete", resolution).si
+    si.setup()
     return si
 
 
