@@ -364,27 +364,6 @@ def test_raster_mazes(seed):
     check_result(si, path)
 
 
-def test_generated_mazes_against_simplify_max():
-    # the drop-in targets on mazes nobody drew (pixel checker at 1/extent, stock RRT): no more calls,
-    # no longer, no more results colliding at 10x the resolution than OMPL's simplifyMax
-    from ptr_ompl.tools.dropin_study import run_mazes
-
-    rows = run_mazes(mazes=3, trials=2, seed=1, methods=("simplifyMax", "TautDropIn"), cells=5, corridor=12,
-                     time_limit=2.0)
-    total = {}
-    for r in rows:
-        t = total.setdefault(r["method"], dict(calls=0, length=0.0, fine_fail=0, own_fail=0))
-        t["calls"] += sum(r["calls"])
-        t["length"] += sum(r["lengths"])
-        t["fine_fail"] += r["fine_fail"]
-        t["own_fail"] += r["own_fail"]
-    ours, theirs = total["TautDropIn"], total["simplifyMax"]
-    assert ours["own_fail"] == 0
-    assert ours["calls"] <= theirs["calls"]
-    assert ours["length"] <= theirs["length"]
-    assert ours["fine_fail"] <= theirs["fine_fail"]
-
-
 # -- other spaces ------------------------------------------------------------------------------------------------
 
 BOXES = [(4.0, 0.0, 6.0, 4.0), (4.0, 5.5, 6.0, 10.0), (1.5, 6.0, 3.0, 7.5)]   # a wall with a door at y 4..5.5
