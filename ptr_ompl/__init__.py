@@ -7,10 +7,12 @@ The package is built in layers, each importing only the ones below it
 * :mod:`ptr_ompl.maps`: :class:`PolygonMap`, its file format, :func:`load_map`;
 * :mod:`ptr_ompl.adapters`: the OMPL glue (exact checkers, path conversion, seeding);
 * :mod:`ptr_ompl.postprocessors`: :class:`PostTriangularRewiring` and the others, on ``og.PathGeometric``;
-* :mod:`ptr_ompl.plotting`, :mod:`ptr_ompl.benchmark`, :mod:`ptr_ompl.tools` and :mod:`ptr_ompl.cli` on top.
+* :mod:`ptr_ompl.robots` (the bench's scenes), :mod:`ptr_ompl.plotting`, :mod:`ptr_ompl.benchmark` and
+  :mod:`ptr_ompl.cli` on top.
 
-``import ptr_ompl`` loads the first four (and OMPL); the benchmark, the tools
-and plotting load only when imported.
+``import ptr_ompl`` loads the first four (and OMPL); the robot scenes, the benchmark and plotting load
+only when imported. The studies behind the docs' figures are not in the package: ``studies/`` in the
+repository.
 """
 
 from .errors import MapError, ParameterError, PathError, PtrOmplError, RobotError, StateSpaceError

@@ -2,7 +2,7 @@
 
 Which modules carry doctests: those whose docstrings show ``>>>`` examples. By convention these are
 the layers below OMPL, ``ptr_ompl.algorithms`` and ``ptr_ompl.maps`` (listed in
-``DOCTEST_MODULES``); the OMPL-facing, benchmark, tool and command-line modules need OMPL objects or
+``DOCTEST_MODULES``); the OMPL-facing, benchmark and command-line modules need OMPL objects or
 files and are covered by the tests instead (``docs/api.md`` and ``docs/cli.md`` hold their examples). A module whose source shows examples
 must have every one of them collected and run: an example that doctest cannot find (a docstring lost to
 a decorator, a module in a subpackage the runner does not walk) fails here instead of silently not running.

@@ -1,4 +1,4 @@
-"""The rod-through-a-window scene in SE(3) (ptr_ompl.robots.rigid_body) and its study (tools.se3_study)."""
+"""The rod-through-a-window scene in SE(3) (ptr_ompl.robots.rigid_body); its study: studies/tests/test_se3_study.py."""
 
 import math
 
@@ -16,7 +16,6 @@ from ptr_ompl.robots.rigid_body import (
     RodThroughWindow,
     rod_is_free,
 )
-from ptr_ompl.tools import se3_study
 
 S = math.sqrt(0.5)
 END_ON = (0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0)           # along x, through the window's centre
@@ -126,21 +125,3 @@ def test_the_scene_describes_itself_and_makes_new_spaces():
     assert (bounds.low[0], bounds.high[2]) == (ROOM_LOW[0], ROOM_HIGH[2])
     xy = scene.tip_xy([rigid_body.START, rigid_body.GOAL])
     assert xy.shape == (2, 2) and tuple(xy[1]) == rigid_body.GOAL[:2]
-
-
-def test_the_study_runs_one_trial_per_planner_and_prints_its_tables(capsys):
-    assert se3_study.main(["--trials-rrt", "1", "--trials-rrtconnect", "1", "--seed", "0"]) == 0
-    out = capsys.readouterr().out
-    for planner in ("RRT", "RRTConnect"):
-        assert f"### {planner}: 1 paths" in out
-    rows = [line.split(" | ")[0] for line in out.splitlines()]
-    assert rows.count("| simplifyMax") == 2 and rows.count("| TautDropIn") == 2
-    assert rows.count("| median validity calls") == 2                          # a row of the targets table
-    assert "| HomotopicShortestPath | refused (StateSpaceError)" in out        # it needs a polygon map
-    assert out.count("met |") >= 8                                              # the four targets, twice
-
-
-def test_the_study_refuses_bad_options_with_one_line(capsys):
-    assert se3_study.main(["--trials-rrt", "-1"]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "must be >= 0" in err[0]

@@ -27,7 +27,7 @@ Coordinates: with ``flip_y=False`` (bare images, OMPL's PPM demo) pixel
 With ``flip_y=True`` (ROS ``map_server``: row 0 is the top of the image, y up)
 it is ``[x0 + c res, x0 + (c+1) res] x [y0 + (H-1-r) res, y0 + (H-r) res]``.
 
-``python -m ptr_ompl.tools.raster_speed`` prints the timing figures of a
+``python -m studies.raster_speed`` (a study in the repository's studies/ folder) prints the timing figures of a
 generated 1000 x 1000 maze.
 """
 

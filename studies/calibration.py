@@ -7,7 +7,7 @@ its first exact solution, gives a mean first-path length close to the paper's
 RRT column. Only that column is a calibration target; the post-processed
 column is what the benchmark measures and must not be tuned toward.
 
-Run ``python -m ptr_ompl.tools.calibration [--maps ...] [--trials N] [--seed S]``.
+Run ``python -m studies.calibration [--maps ...] [--trials N] [--seed S]``.
 
 Seeding: trial ``k`` of a run with seed ``S`` uses seed ``S + k``, set with
 :func:`~ptr_ompl.adapters.seed_ompl` (OMPL seed ``S + k + 1``, since
@@ -25,9 +25,9 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import ParameterError, PtrOmplError
-from ..adapters import seed_ompl
-from ..maps import bundled_map_names, load_map
+from ptr_ompl.errors import ParameterError, PtrOmplError
+from ptr_ompl.adapters import seed_ompl
+from ptr_ompl.maps import bundled_map_names, load_map
 
 __all__ = [
     "PAPER_RRT_LENGTH",
@@ -146,7 +146,7 @@ def main(argv=None):
     trial found no exact path; 2 on bad input.
     """
     names = bundled_map_names()
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.calibration",
+    parser = argparse.ArgumentParser(prog="python -m studies.calibration",
                                      description="RRT first-path lengths on the bundled maps vs the paper.")
     parser.add_argument("--maps", nargs="+", choices=names, default=names)
     parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS)

@@ -1,6 +1,6 @@
 """TautDropIn against OMPL's simplifyMax in the spaces of issue 16, on copies of the same raw paths.
 
-``python -m ptr_ompl.tools.dropin_spaces --space dubins|reeds|se2|pixel|chain10 [--trials N] [--seed S]
+``python -m studies.dropin_spaces --space dubins|reeds|se2|pixel|chain10 [--trials N] [--seed S]
 [--planners RRT RRTConnect] [--repeats R]``
 
 The worlds (each a Python validity checker behind OMPL's default ``DiscreteMotionValidator``):
@@ -37,7 +37,7 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import seed_ompl
+from ptr_ompl.adapters import seed_ompl
 from .worlds import TimedCounter
 
 __all__ = ["SPACES", "build", "main", "run"]
@@ -106,7 +106,7 @@ def _box():
 def _pixel():
     from PIL import Image
 
-    from ..maps.loading import bundled_dir
+    from ptr_ompl.maps.loading import bundled_dir
     image = Image.open(bundled_dir() / "images" / "maze.pgm").convert("L")
     width, height = image.size
     grid = [[image.getpixel((x, y)) > 127 for x in range(width)] for y in range(height)]
@@ -154,7 +154,7 @@ def build(kind):
 
 
 def _write(space, state, values):
-    from ..adapters.spaces import state_writer
+    from ptr_ompl.adapters.spaces import state_writer
     state_writer(space)(state, values)
 
 
@@ -187,7 +187,7 @@ def _collides(fine, path):
 def _measure(method, space, free, resolution, raw, fine, seed, repeats):
     """One method on copies of ``raw``, ``repeats`` times (OMPL seeded alike): the figures of the first run,
     the least CPU time and checker time of all (the least is the one the other processes disturbed least)."""
-    from ..postprocessors import TautDropIn
+    from ptr_ompl.postprocessors import TautDropIn
     best = None
     for _ in range(repeats):
         seed_ompl(seed)
@@ -248,7 +248,7 @@ def format_rows(rows):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.dropin_spaces", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m studies.dropin_spaces", description=__doc__.splitlines()[0])
     parser.add_argument("--space", choices=SPACES, required=True)
     parser.add_argument("--trials", type=int, default=5)
     parser.add_argument("--seed", type=int, default=0)

@@ -1,6 +1,6 @@
 """Reliability measurements: the discrete-checker trap, long runs, and how PTR's cost grows.
 
-Three subcommands (``python -m ptr_ompl.tools.reliability CMD``), written up in
+Three subcommands (``python -m studies.reliability CMD``), written up in
 ``docs/reliability.md``; the worlds they share are in :mod:`.worlds`, the scaling measurement in
 :mod:`.scaling`:
 
@@ -40,10 +40,10 @@ import shapely
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import path_from_array, path_to_array, seed_ompl
-from ..errors import ParameterError
-from ..maps import bundled_map_names, load_map
-from ..postprocessors import PostTriangularRewiring
+from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
+from ptr_ompl.errors import ParameterError
+from ptr_ompl.maps import bundled_map_names, load_map
+from ptr_ompl.postprocessors import PostTriangularRewiring
 from .scaling import JITTER, format_scaling, format_worst_case, scaling, worst_case
 from .worlds import DEFAULT_PLAN_TIME, discrete_space_information, plan_exact_path, thin_wall_world
 
@@ -231,7 +231,7 @@ def _longrun_child(args):
 
 
 def _run_longrun(args):
-    command = [sys.executable, "-m", "ptr_ompl.tools.reliability", "longrun", "--in-process", "--cycles", str(args.cycles),
+    command = [sys.executable, "-m", "studies.reliability", "longrun", "--in-process", "--cycles", str(args.cycles),
                "--seed", str(args.seed), "--time-limit", str(args.time_limit)]
     child = subprocess.run(command, capture_output=True, text=True)
     sys.stdout.write(child.stdout)
@@ -272,8 +272,8 @@ def _run_scaling(args):
 
 
 def build_parser():
-    """The parser of ``python -m ptr_ompl.tools.reliability``."""
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.reliability", description=__doc__.splitlines()[0])
+    """The parser of ``python -m studies.reliability``."""
+    parser = argparse.ArgumentParser(prog="python -m studies.reliability", description=__doc__.splitlines()[0])
     sub = parser.add_subparsers(dest="command", required=True)
     p = sub.add_parser("trap", help="colliding segments from OMPL's discrete validator vs the exact one")
     p.add_argument("--trials", type=_positive_int, default=DEFAULT_TRIALS, help="RRT paths per world (default 20)")
@@ -292,7 +292,7 @@ def build_parser():
 
 
 def main(argv=None):
-    """Entry point of ``python -m ptr_ompl.tools.reliability``."""
+    """Entry point of ``python -m studies.reliability``."""
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     args = build_parser().parse_args(argv)
     return args.func(args)

@@ -1,6 +1,6 @@
 """Measure the interpolating post-processors against PTR and OMPL's simplifiers on RRT paths.
 
-Run ``python -m ptr_ompl.tools.interpolation_study [--trials N] [--seed S] [--maps ...] [--methods ...]``.
+Run ``python -m studies.interpolation_study [--trials N] [--seed S] [--maps ...] [--methods ...]``.
 
 For every map and trial ``k`` OMPL is seeded with ``seed + k``
 (:func:`~ptr_ompl.adapters.seed_ompl`), stock ``og.RRT`` (range = the
@@ -36,7 +36,7 @@ from typing import NamedTuple
 
 import numpy as np
 
-from ..errors import ParameterError, PtrOmplError
+from ptr_ompl.errors import ParameterError, PtrOmplError
 
 __all__ = ["DEFAULT_METHODS", "DEFAULT_MAPS", "MethodResult", "run_study", "format_study", "main"]
 
@@ -68,8 +68,8 @@ class MethodResult(NamedTuple):
 
 
 def _post_processor(name):
-    from ..postprocessors import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
-    from ..postprocessors import PostTriangularRewiring
+    from ptr_ompl.postprocessors import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
+    from ptr_ompl.postprocessors import PostTriangularRewiring
 
     return {"PTR": PostTriangularRewiring, "MidpointInterpolation": MidpointInterpolation,
             "BidirectionalInterpolation": BidirectionalInterpolation, "VertexPulling": VertexPulling}[name]
@@ -141,10 +141,10 @@ def run_study(maps=DEFAULT_MAPS, *, methods=DEFAULT_METHODS, trials=DEFAULT_TRIA
     from ompl import geometric as og
     from ompl import util as ou
 
-    from ..algorithms import homotopic_shortest_path_length
-    from ..adapters import path_to_array, seed_ompl
-    from ..maps import load_map
-    from ..algorithms import shortest_path_length
+    from ptr_ompl.algorithms import homotopic_shortest_path_length
+    from ptr_ompl.adapters import path_to_array, seed_ompl
+    from ptr_ompl.maps import load_map
+    from ptr_ompl.algorithms import shortest_path_length
 
     trials = _check_count(trials, "trials", 1)
     seed = _check_count(seed, "seed", 0)
@@ -217,7 +217,7 @@ def format_study(results):
 
 def _parse(argv):
     parser = argparse.ArgumentParser(
-        prog="python -m ptr_ompl.tools.interpolation_study",
+        prog="python -m studies.interpolation_study",
         description="Interpolating post-processors vs PTR and OMPL's simplifiers on RRT paths.",
     )
     parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help=f"trials per map (default {DEFAULT_TRIALS})")
@@ -239,7 +239,7 @@ def main(argv=None):
     except PtrOmplError as exc:
         print(f"error: {exc}", file=sys.stderr)
         return 2
-    print(f"python -m ptr_ompl.tools.interpolation_study --trials {args.trials} --seed {args.seed}"
+    print(f"python -m studies.interpolation_study --trials {args.trials} --seed {args.seed}"
           + ("" if list(args.maps) == list(DEFAULT_MAPS) else " --maps " + " ".join(args.maps)))
     print()
     print(format_study(results))

@@ -1,6 +1,6 @@
 """Validity-checker calls and lengths of post-processors through a plain ``si`` (the drop-in case).
 
-``python -m ptr_ompl.tools.dropin_study [--trials N] [--seed S] [--maps map1 ...] [--methods ...]``
+``python -m studies.dropin_study [--trials N] [--seed S] [--maps map1 ...] [--methods ...]``
 
 For each bundled map, ``N`` RRT paths (range ``world.step``) are planned with
 the exact checkers; each post-processor then shortens a copy of every path on
@@ -28,8 +28,8 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import path_from_array, path_to_array, seed_ompl
-from ..maps import bundled_map_names, load_map
+from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
+from ptr_ompl.maps import bundled_map_names, load_map
 from .worlds import discrete_space_information, plan_exact_path
 
 __all__ = ["counted_space_information", "run_study", "run_mazes", "format_table", "format_phases", "main", "METHODS"]
@@ -59,7 +59,7 @@ def counted_space_information(world, resolution=DEFAULT_RESOLUTION):
 
 
 def _run_method(si, path, method):
-    from ..postprocessors import POST_PROCESSORS
+    from ptr_ompl.postprocessors import POST_PROCESSORS
     if method == "input":                   # the planner's path itself, for reference
         return
     if method in ("reduceVertices", "simplifyMax", "partialShortcutPath"):
@@ -272,7 +272,7 @@ def format_phases(rows):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.dropin_study", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m studies.dropin_study", description=__doc__.splitlines()[0])
     parser.add_argument("--trials", type=int, default=20)
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--maps", nargs="+", default=None)

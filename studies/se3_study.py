@@ -1,6 +1,6 @@
 """TautDropIn against OMPL's simplifiers in SE(3): a rod through a window, behind OMPL's discrete validator.
 
-``python -m ptr_ompl.tools.se3_study [--trials-rrt 30] [--trials-rrtconnect 15] [--seed 0] [--markdown FILE]``
+``python -m studies.se3_study [--trials-rrt 30] [--trials-rrtconnect 15] [--seed 0] [--markdown FILE]``
 
 The scene is :class:`~ptr_ompl.robots.rigid_body.RodThroughWindow`. Per planner
 (stock ``og.RRT`` and ``og.RRTConnect``, OMPL's default range) and trial ``k``,
@@ -29,12 +29,12 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import rows_valid, seed_ompl, state_reader, state_writer, states_valid
+from ptr_ompl.adapters import rows_valid, seed_ompl, state_reader, state_writer, states_valid
 from .worlds import TimedCounter
-from ..benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
-from ..benchmark.trials import method_seed
-from ..errors import ParameterError, PtrOmplError, StateSpaceError
-from ..robots.rigid_body import RodThroughWindow
+from ptr_ompl.benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
+from ptr_ompl.benchmark.trials import method_seed
+from ptr_ompl.errors import ParameterError, PtrOmplError, StateSpaceError
+from ptr_ompl.robots.rigid_body import RodThroughWindow
 
 __all__ = ["OMPL_SIMPLIFIERS", "PLANNERS", "format_report", "main", "run_study"]
 
@@ -62,7 +62,7 @@ def _run_method(si, path, method):
     if method in OMPL_SIMPLIFIERS:
         getattr(og.PathSimplifier(si), method)(path)
         return
-    from ..postprocessors import POST_PROCESSORS
+    from ptr_ompl.postprocessors import POST_PROCESSORS
 
     POST_PROCESSORS[method](si).rewire(path)
 
@@ -96,7 +96,7 @@ def run_study(*, trials=None, seed=0, resolution=DEFAULT_RESOLUTION, time_limit=
     ``trials`` maps a planner name to its trial count (default: RRT 30, RRTConnect 15). A record has
     ``length``, ``calls``, ``seconds``, ``checker_seconds``, ``valid`` and ``collides_10x``.
     """
-    from ..postprocessors import POST_PROCESSORS
+    from ptr_ompl.postprocessors import POST_PROCESSORS
 
     scene = RodThroughWindow() if scene is None else scene
     trials = {"RRT": 30, "RRTConnect": 15} if trials is None else dict(trials)
@@ -203,7 +203,7 @@ def format_report(results, *, seed, resolution, scene=None, wall_seconds=None):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.se3_study", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m studies.se3_study", description=__doc__.splitlines()[0])
     parser.add_argument("--trials-rrt", type=int, default=30)
     parser.add_argument("--trials-rrtconnect", type=int, default=15)
     parser.add_argument("--seed", type=int, default=0)
@@ -225,7 +225,7 @@ def main(argv=None):
         return 2
     print(text)
     if args.markdown:
-        command = " ".join(["python -m ptr_ompl.tools.se3_study", *(sys.argv[1:] if argv is None else argv)])
+        command = " ".join(["python -m studies.se3_study", *(sys.argv[1:] if argv is None else argv)])
         with open(args.markdown, "w", encoding="utf-8") as f:
             f.write(f"# TautDropIn in SE(3): a rod through a window\n\n`{command}`\n\n{text}\n")
     return 0

@@ -1,4 +1,4 @@
-"""ptr_ompl.tools.calibration: reproducible RRT trials, failure counting, the table and the command."""
+"""studies.calibration: reproducible RRT trials, failure counting, the table and the command."""
 
 import math
 import re
@@ -7,8 +7,8 @@ import numpy as np
 import pytest
 
 from ptr_ompl import ParameterError, PolygonMap, load_map
-from ptr_ompl.tools.calibration import (PAPER_RRT_LENGTH, MapCalibration, calibrate_map, format_table, main,
-                                  rrt_first_path)
+from studies.calibration import (PAPER_RRT_LENGTH, MapCalibration, calibrate_map, format_table, main,
+                                rrt_first_path)
 
 
 def walled_goal_world():

@@ -17,9 +17,9 @@ import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from ..adapters import path_to_array
-from ..errors import ParameterError
-from ..maps import PolygonMap
+from ptr_ompl.adapters import path_to_array
+from ptr_ompl.errors import ParameterError
+from ptr_ompl.maps import PolygonMap
 
 __all__ = ["DEFAULT_PLAN_TIME", "DEFAULT_RESOLUTION", "MIN_FAN", "THIN_WALL_GAP", "thin_wall_world", "fan_world",
            "plan_exact_path", "discrete_space_information", "TimedCounter"]

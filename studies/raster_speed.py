@@ -1,6 +1,6 @@
 """How fast an occupancy grid becomes an exact map, and what an exact motion check costs on it.
 
-Run ``python -m ptr_ompl.tools.raster_speed [--size N] [--repeats K]``: it
+Run ``python -m studies.raster_speed [--size N] [--repeats K]``: it
 generates a maze-like grid (3-px corridors, 2-px walls, about 40% occupied,
 seed 0), times :func:`~ptr_ompl.maps.raster.occupancy_to_polygons`, the whole
 PolygonMap construction from the grid and :func:`~ptr_ompl.maps.load_map` of it
@@ -22,9 +22,9 @@ import numpy as np
 import shapely
 from PIL import Image
 
-from ..maps import load_map
-from ..maps.images import load_image_map, polygon_map_from_grid
-from ..maps.raster import maze_grid, occupancy_to_polygons
+from ptr_ompl.maps import load_map
+from ptr_ompl.maps.images import load_image_map, polygon_map_from_grid
+from ptr_ompl.maps.raster import maze_grid, occupancy_to_polygons
 
 __all__ = ["speed_report", "main"]
 
@@ -86,8 +86,8 @@ def speed_report(size=1000, *, repeats=3, out=sys.stdout):
 
 
 def main(argv=None):
-    """Entry point of ``python -m ptr_ompl.tools.raster_speed``."""
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.raster_speed", description=__doc__.splitlines()[0])
+    """Entry point of ``python -m studies.raster_speed``."""
+    parser = argparse.ArgumentParser(prog="python -m studies.raster_speed", description=__doc__.splitlines()[0])
     parser.add_argument("--size", type=int, default=1000, help="grid side in pixels (default 1000)")
     parser.add_argument("--repeats", type=int, default=3, help="runs per timing, the best is printed (default 3)")
     args = parser.parse_args(argv)

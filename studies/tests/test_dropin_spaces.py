@@ -1,8 +1,8 @@
-"""``python -m ptr_ompl.tools.dropin_spaces``: TautDropIn against simplifyMax on the same paths, in the study's spaces."""
+"""``python -m studies.dropin_spaces``: TautDropIn against simplifyMax on the same paths, in the study's spaces."""
 
 import pytest
 
-from ptr_ompl.tools import dropin_spaces
+from studies import dropin_spaces
 
 
 @pytest.mark.parametrize("kind", ["dubins", "se2"])

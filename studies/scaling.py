@@ -1,6 +1,6 @@
 """How PTR's cost grows: dense valid paths of 10^2 .. 10^5 waypoints, and the fan worst case.
 
-The ``scaling`` subcommand of ``python -m ptr_ompl.tools.reliability``
+The ``scaling`` subcommand of ``python -m studies.reliability``
 (``docs/reliability.md``): motion checks and time of PTR on the polygon fast
 path and through ``si.checkMotion``, and the worst case of Algorithm 1's
 repeated passes (``n - 1`` passes, ``(n - 1)(n - 2) / 2`` checks).
@@ -13,10 +13,10 @@ import time
 import numpy as np
 from ompl import base as ob
 
-from ..adapters import path_from_array, path_to_array, seed_ompl
-from ..algorithms import Stats, post_triangular_rewiring
-from ..maps import load_map
-from ..postprocessors import PostTriangularRewiring
+from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
+from ptr_ompl.algorithms import Stats, post_triangular_rewiring
+from ptr_ompl.maps import load_map
+from ptr_ompl.postprocessors import PostTriangularRewiring
 from .worlds import DEFAULT_PLAN_TIME, DEFAULT_RESOLUTION, discrete_space_information, fan_world, plan_exact_path
 
 __all__ = ["SCALING_SIZES", "WORST_CASE_SIZES", "JITTER", "JITTER_ROUNDS", "dense_path", "scaling", "worst_case",
