@@ -38,7 +38,8 @@ from ompl import geometric as og
 from ompl import util as ou
 
 from ptr_ompl.adapters import seed_ompl
-from .worlds import TimedCounter
+
+from .worlds import space_information
 
 __all__ = ["SPACES", "build", "main", "run"]
 
@@ -158,14 +159,6 @@ def _write(space, state, values):
     state_writer(space)(state, values)
 
 
-def _si(space, checker, resolution):
-    si = ob.SpaceInformation(space)
-    si.setStateValidityChecker(checker)
-    si.setStateValidityCheckingResolution(resolution)
-    si.setup()
-    return si
-
-
 def _plan(space, checker, resolution, start, goal, planner, seconds):
     ss = og.SimpleSetup(space)
     ss.setStateValidityChecker(checker)
@@ -191,8 +184,7 @@ def _measure(method, space, free, resolution, raw, fine, seed, repeats):
     best = None
     for _ in range(repeats):
         seed_ompl(seed)
-        checker = TimedCounter(free)
-        si = _si(space, checker, resolution)
+        si, checker = space_information(space, free, resolution, counted=True)
         path = og.PathGeometric(si, list(raw.getStates()))
         stats = None
         t = time.process_time()
@@ -224,7 +216,7 @@ def run(kind, trials, seed, planners=("RRT", "RRTConnect"), repeats=3):
             if ss is None:
                 continue
             raw = og.PathGeometric(ss.getSolutionPath())
-            fine = _si(space, free, resolution / RECHECK)
+            fine, _ = space_information(space, free, resolution / RECHECK)
             for method, recs in records.items():
                 recs.append(_measure(method, space, free, resolution, raw, fine, seed + trial, repeats))
         out.extend((planner, method, recs) for method, recs in records.items())

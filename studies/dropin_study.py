@@ -30,32 +30,15 @@ from ompl import util as ou
 
 from ptr_ompl.adapters import path_from_array, path_to_array, seed_ompl
 from ptr_ompl.maps import bundled_map_names, load_map
-from .worlds import discrete_space_information, plan_exact_path
 
-__all__ = ["counted_space_information", "run_study", "run_mazes", "format_table", "format_phases", "main", "METHODS"]
+from .worlds import (DEFAULT_RESOLUTION, counted_space_information, discrete_space_information, plan_exact_path,
+                     space_information)
 
-DEFAULT_RESOLUTION = 0.01
+__all__ = ["run_study", "run_mazes", "make_maze", "maze_space_information", "format_table", "format_phases", "main",
+           "METHODS"]
+
 RECHECK_FACTOR = 10
 METHODS = ("reduceVertices", "simplifyMax", "PTR", "VertexPulling", "TautDropIn")
-
-
-class _Counter:
-    def __init__(self, world):
-        self.world = world
-        self.calls = 0
-
-    def __call__(self, state):
-        self.calls += 1
-        return self.world.is_free((state[0], state[1]))
-
-
-def counted_space_information(world, resolution=DEFAULT_RESOLUTION):
-    """R^2 over ``world``: ``world.is_free`` as a counted Python callable behind OMPL's discrete validator.
-
-    Returns ``(si, counter)``; ``counter.calls`` counts validity-checker calls.
-    """
-    counter = _Counter(world)
-    return discrete_space_information(world, resolution, counter), counter
 
 
 def _run_method(si, path, method):
@@ -101,7 +84,7 @@ def _measure(name, methods, inputs, si, counter, fine, exact_free, seed_base, re
         for trial, xy in enumerate(inputs):
             seed_ompl((seed_base + trial) % 1_000_000)
             path = path_from_array(si, xy)
-            counter.calls = 0
+            counter.reset()
             start = time.perf_counter()
             dstats = _run_method(si, path, method)
             row["seconds"].append(time.perf_counter() - start)
@@ -135,7 +118,7 @@ def run_study(*, trials=20, seed=0, maps=None, methods=METHODS, resolution=DEFAU
         inputs = [plan_exact_path(world, time_limit=time_limit) for _ in range(trials)]
         inputs = [xy for xy in inputs if xy is not None]
         si, counter = counted_space_information(world, resolution)
-        fine, _ = counted_space_information(world, resolution / RECHECK_FACTOR)
+        fine = discrete_space_information(world, resolution / RECHECK_FACTOR)
         rows += _measure(name, methods, inputs, si, counter, fine, world.path_free,
                          seed * 7919 + 1000 * maps.index(name), report)
     return rows
@@ -164,20 +147,12 @@ def make_maze(cells, corridor, rng):
     return np.kron(grid, np.ones((corridor, corridor), dtype=bool))
 
 
-class _PixelCounter:
-    def __init__(self, free):
-        self.free = free
-        self.calls = 0
-
-    def __call__(self, state):
-        self.calls += 1
-        h, w = self.free.shape
-        x, y = int(state[0]), int(state[1])
-        return 0 <= x < w and 0 <= y < h and bool(self.free[y, x])
-
-
 def maze_space_information(free, resolution=None):
-    """R^2 over a raster: a counted pixel-lookup checker behind OMPL's discrete validator (default 1/extent)."""
+    """R^2 over a raster: a counted pixel-lookup checker behind OMPL's discrete validator (default 1/extent).
+
+    Returns ``(si, checker)``, ``checker`` a :class:`~ptr_ompl.adapters.CountingValidityChecker`
+    (:func:`~studies.worlds.space_information`).
+    """
     h, w = free.shape
     space = ob.RealVectorStateSpace(2)
     bounds = ob.RealVectorBounds(2)
@@ -186,12 +161,13 @@ def maze_space_information(free, resolution=None):
     bounds.setLow(1, 0.0)
     bounds.setHigh(1, float(h))
     space.setBounds(bounds)
-    si = ob.SpaceInformation(space)
-    counter = _PixelCounter(free)
-    si.setStateValidityChecker(counter)
-    si.setStateValidityCheckingResolution(1.0 / space.getMaximumExtent() if resolution is None else resolution)
-    si.setup()
-    return si, counter
+
+    def pixel_free(state):
+        x, y = int(state[0]), int(state[1])
+        return 0 <= x < w and 0 <= y < h and bool(free[y, x])
+
+    return space_information(space, pixel_free, 1.0 / space.getMaximumExtent() if resolution is None else resolution,
+                             counted=True)
 
 
 def _plan_maze(si, start, goal, time_limit):

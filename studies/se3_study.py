@@ -25,16 +25,16 @@ import statistics
 import sys
 import time
 
-from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ptr_ompl.adapters import rows_valid, seed_ompl, state_reader, state_writer, states_valid
-from .worlds import TimedCounter
+from ptr_ompl.adapters import CountingValidityChecker, rows_valid, seed_ompl, state_reader, state_writer, states_valid
 from ptr_ompl.benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
 from ptr_ompl.benchmark.trials import method_seed
 from ptr_ompl.errors import ParameterError, PtrOmplError, StateSpaceError
 from ptr_ompl.robots.rigid_body import RodThroughWindow
+
+from .worlds import space_information
 
 __all__ = ["OMPL_SIMPLIFIERS", "PLANNERS", "format_report", "main", "run_study"]
 
@@ -43,14 +43,6 @@ OMPL_SIMPLIFIERS = ("simplifyMax", "reduceVertices", "partialShortcutPath")
 TIME_LIMIT = 30.0          # seconds a planner may take per trial; a trial without an exact solution is skipped
 TARGETS = (("mean length", "length", statistics.fmean), ("median validity calls", "calls", statistics.median),
            ("median time", "seconds", statistics.median))
-
-
-def _space_information(scene, test, resolution):
-    si = ob.SpaceInformation(scene.make_space())
-    si.setStateValidityChecker(test)
-    si.setStateValidityCheckingResolution(resolution)
-    si.setup()
-    return si
 
 
 def _collides_at(fine, rows):
@@ -70,10 +62,10 @@ def _run_method(si, path, method):
 def _plan(scene, planner, trial_seed, resolution, time_limit):
     """``(ss, counter)`` with an exact solution, or ``(None, None)``."""
     seed_ompl(trial_seed)
-    counter = TimedCounter(scene.make_state_test())
     ss = og.SimpleSetup(scene.make_space())
-    ss.setStateValidityChecker(counter)
     si = ss.getSpaceInformation()
+    counter = CountingValidityChecker(si, scene.make_state_test())
+    ss.setStateValidityChecker(counter)
     si.setStateValidityCheckingResolution(resolution)
     write = state_writer(si.getStateSpace())
     start, goal = si.allocState(), si.allocState()
@@ -101,7 +93,7 @@ def run_study(*, trials=None, seed=0, resolution=DEFAULT_RESOLUTION, time_limit=
     scene = RodThroughWindow() if scene is None else scene
     trials = {"RRT": 30, "RRTConnect": 15} if trials is None else dict(trials)
     methods = (*OMPL_SIMPLIFIERS, *POST_PROCESSORS)
-    fine = _space_information(scene, scene.make_state_test(), resolution / RECHECK_FACTOR)
+    fine, _ = space_information(scene.make_space(), scene.make_state_test(), resolution / RECHECK_FACTOR)
     read = state_reader(fine.getStateSpace())
     results = {}
     for planner, count in trials.items():

@@ -3,26 +3,27 @@
 * :func:`thin_wall_world`: walls a discrete checker's samples can straddle.
 * :func:`fan_world`: the worst case of Algorithm 1's repeated passes.
 * :func:`plan_exact_path`: an RRT path planned with the exact checkers.
-* :func:`discrete_space_information`: a map behind OMPL's default discrete motion validator.
-* :class:`TimedCounter`: a validity test that counts its calls and the seconds spent in it (the studies'
-  cost, counted in the checker as a user would).
+* :func:`space_information`: any space's state test behind OMPL's default discrete motion validator,
+  counted or not (the studies' cost, counted in the checker as a user would, by the package's
+  :class:`~ptr_ompl.adapters.CountingValidityChecker`);
+* :func:`discrete_space_information`, :func:`counted_space_information`: a map so.
 """
 
 from __future__ import annotations
 
 import math
-import time
 
 import numpy as np
 from ompl import base as ob
 from ompl import geometric as og
 
-from ptr_ompl.adapters import path_to_array
+from ptr_ompl.adapters import CountingValidityChecker, path_to_array
 from ptr_ompl.errors import ParameterError
 from ptr_ompl.maps import PolygonMap
 
 __all__ = ["DEFAULT_PLAN_TIME", "DEFAULT_RESOLUTION", "MIN_FAN", "THIN_WALL_GAP", "thin_wall_world", "fan_world",
-           "plan_exact_path", "discrete_space_information", "TimedCounter"]
+           "plan_exact_path", "space_information", "discrete_space_information",
+           "counted_space_information"]
 
 DEFAULT_PLAN_TIME = 2.0
 DEFAULT_RESOLUTION = 0.01        # OMPL's default validity-checking resolution (share of the maximum extent)
@@ -102,33 +103,34 @@ def plan_exact_path(world, *, time_limit=DEFAULT_PLAN_TIME):
     return path_to_array(ss.getSolutionPath())
 
 
-def discrete_space_information(world, resolution, checker=None):
-    """R^2 over ``world`` with a Python validity callback and OMPL's default discrete motion validator.
+def space_information(space, test, resolution, *, counted=False):
+    """``(si, checker)``: ``test(state)`` behind OMPL's default discrete motion validator at ``resolution``, set up.
 
-    ``checker(state)`` is the callback (default: ``world.is_free`` on the state's coordinates).
+    With ``counted``, ``checker`` is a :class:`~ptr_ompl.adapters.CountingValidityChecker` around ``test``
+    (``calls``, ``seconds``, ``reset()``); else ``test`` itself.
     """
-    # the exact set-up's space, in a SpaceInformation of its own: that one gets OMPL's default validator
-    si = ob.SpaceInformation(world.simple_setup().getStateSpace())
-    si.setStateValidityChecker(checker if checker is not None else lambda state: world.is_free((state[0], state[1])))
+    si = ob.SpaceInformation(space)
+    checker = CountingValidityChecker(si, test) if counted else test
+    si.setStateValidityChecker(checker)
     si.setStateValidityCheckingResolution(resolution)
     si.setup()
-    return si
+    return si, checker
 
 
-class TimedCounter:
-    """A state test that counts its calls (``calls``) and the seconds spent inside it (``seconds``)."""
+def discrete_space_information(world, resolution):
+    """R^2 over ``world``: ``world.is_free`` as a Python validity callback behind OMPL's default discrete motion
+    validator at ``resolution``."""
+    return _world_space_information(world, resolution, counted=False)[0]
 
-    def __init__(self, test):
-        self.test = test
-        self.calls = 0
-        self.seconds = 0.0
 
-    def __call__(self, state):
-        start = time.perf_counter()
-        ok = self.test(state)
-        self.seconds += time.perf_counter() - start
-        self.calls += 1
-        return ok
+def counted_space_information(world, resolution):
+    """Like :func:`discrete_space_information`, the test counted: ``(si, checker)`` (:func:`space_information`)."""
+    return _world_space_information(world, resolution, counted=True)
 
-    def reset(self):
-        self.calls, self.seconds = 0, 0.0
+
+def _world_space_information(world, resolution, *, counted):
+    def free(state):
+        return world.is_free((state[0], state[1]))
+
+    # the exact set-up's space, in a SpaceInformation of its own: that one gets OMPL's default validator
+    return space_information(world.simple_setup().getStateSpace(), free, resolution, counted=counted)
