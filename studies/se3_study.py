@@ -1,6 +1,6 @@
 """TautDropIn against OMPL's simplifiers in SE(3): a rod through a window, behind OMPL's discrete validator.
 
-``python -m ptr_ompl.tools.se3_study [--trials-rrt 30] [--trials-rrtconnect 15] [--seed 0] [--markdown FILE]``
+``python -m studies.se3_study [--trials-rrt 30] [--trials-rrtconnect 15] [--seed 0] [--markdown FILE]``
 
 The scene is :class:`~ptr_ompl.robots.rigid_body.RodThroughWindow`. Per planner
 (stock ``og.RRT`` and ``og.RRTConnect``, OMPL's default range) and trial ``k``,
@@ -25,16 +25,16 @@ import statistics
 import sys
 import time
 
-from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ..adapters import rows_valid, seed_ompl, state_reader, state_writer, states_valid
-from .worlds import TimedCounter
-from ..benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
-from ..benchmark.trials import method_seed
-from ..errors import ParameterError, PtrOmplError, StateSpaceError
-from ..robots.rigid_body import RodThroughWindow
+from ptr_ompl.adapters import CountingValidityChecker, rows_valid, seed_ompl, state_reader, state_writer, states_valid
+from ptr_ompl.benchmark.setups import DEFAULT_RESOLUTION, RECHECK_FACTOR, solve
+from ptr_ompl.benchmark.trials import method_seed
+from ptr_ompl.errors import ParameterError, PtrOmplError, StateSpaceError
+from ptr_ompl.robots.rigid_body import RodThroughWindow
+
+from .worlds import space_information
 
 __all__ = ["OMPL_SIMPLIFIERS", "PLANNERS", "format_report", "main", "run_study"]
 
@@ -43,14 +43,6 @@ OMPL_SIMPLIFIERS = ("simplifyMax", "reduceVertices", "partialShortcutPath")
 TIME_LIMIT = 30.0          # seconds a planner may take per trial; a trial without an exact solution is skipped
 TARGETS = (("mean length", "length", statistics.fmean), ("median validity calls", "calls", statistics.median),
            ("median time", "seconds", statistics.median))
-
-
-def _space_information(scene, test, resolution):
-    si = ob.SpaceInformation(scene.make_space())
-    si.setStateValidityChecker(test)
-    si.setStateValidityCheckingResolution(resolution)
-    si.setup()
-    return si
 
 
 def _collides_at(fine, rows):
@@ -62,7 +54,7 @@ def _run_method(si, path, method):
     if method in OMPL_SIMPLIFIERS:
         getattr(og.PathSimplifier(si), method)(path)
         return
-    from ..postprocessors import POST_PROCESSORS
+    from ptr_ompl.postprocessors import POST_PROCESSORS
 
     POST_PROCESSORS[method](si).rewire(path)
 
@@ -70,10 +62,10 @@ def _run_method(si, path, method):
 def _plan(scene, planner, trial_seed, resolution, time_limit):
     """``(ss, counter)`` with an exact solution, or ``(None, None)``."""
     seed_ompl(trial_seed)
-    counter = TimedCounter(scene.make_state_test())
     ss = og.SimpleSetup(scene.make_space())
-    ss.setStateValidityChecker(counter)
     si = ss.getSpaceInformation()
+    counter = CountingValidityChecker(si, scene.make_state_test())
+    ss.setStateValidityChecker(counter)
     si.setStateValidityCheckingResolution(resolution)
     write = state_writer(si.getStateSpace())
     start, goal = si.allocState(), si.allocState()
@@ -96,12 +88,12 @@ def run_study(*, trials=None, seed=0, resolution=DEFAULT_RESOLUTION, time_limit=
     ``trials`` maps a planner name to its trial count (default: RRT 30, RRTConnect 15). A record has
     ``length``, ``calls``, ``seconds``, ``checker_seconds``, ``valid`` and ``collides_10x``.
     """
-    from ..postprocessors import POST_PROCESSORS
+    from ptr_ompl.postprocessors import POST_PROCESSORS
 
     scene = RodThroughWindow() if scene is None else scene
     trials = {"RRT": 30, "RRTConnect": 15} if trials is None else dict(trials)
     methods = (*OMPL_SIMPLIFIERS, *POST_PROCESSORS)
-    fine = _space_information(scene, scene.make_state_test(), resolution / RECHECK_FACTOR)
+    fine, _ = space_information(scene.make_space(), scene.make_state_test(), resolution / RECHECK_FACTOR)
     read = state_reader(fine.getStateSpace())
     results = {}
     for planner, count in trials.items():
@@ -203,7 +195,7 @@ def format_report(results, *, seed, resolution, scene=None, wall_seconds=None):
 
 
 def main(argv=None):
-    parser = argparse.ArgumentParser(prog="python -m ptr_ompl.tools.se3_study", description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(prog="python -m studies.se3_study", description=__doc__.splitlines()[0])
     parser.add_argument("--trials-rrt", type=int, default=30)
     parser.add_argument("--trials-rrtconnect", type=int, default=15)
     parser.add_argument("--seed", type=int, default=0)
@@ -225,7 +217,7 @@ def main(argv=None):
         return 2
     print(text)
     if args.markdown:
-        command = " ".join(["python -m ptr_ompl.tools.se3_study", *(sys.argv[1:] if argv is None else argv)])
+        command = " ".join(["python -m studies.se3_study", *(sys.argv[1:] if argv is None else argv)])
         with open(args.markdown, "w", encoding="utf-8") as f:
             f.write(f"# TautDropIn in SE(3): a rod through a window\n\n`{command}`\n\n{text}\n")
     return 0
