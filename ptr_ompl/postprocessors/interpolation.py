@@ -6,7 +6,7 @@
   et al. 2021).
 * :class:`VertexPulling`: optimal shortcuts, then vertices pulled toward the
   corners they bend around; the strongest of them (see
-  ``python -m ptr_ompl.tools.interpolation_study``).
+  ``python -m studies.interpolation_study``).
 
 They work through ``si`` alone: segments are tested with ``si.checkMotion``
 in the path's direction, new states are made by the state space's own
@@ -206,7 +206,7 @@ class VertexPulling(PathPostProcessor):
     """Optimal shortcuts, then every vertex pulled onto the corner it bends around, in place.
 
     The strongest of ptr_ompl's general post-processors (measured by
-    ``python -m ptr_ompl.tools.interpolation_study``). It shortcuts over the
+    ``python -m studies.interpolation_study``). It shortcuts over the
     input's waypoints optimally (dynamic programming over the free jumps of
     up to ``window`` waypoints, which PTR takes greedily), replaces every
     vertex by its widest free chord and shortcuts again over all pairs (which
