@@ -6,6 +6,7 @@ pixel checker as in OMPL's Point2DPlanning.py; SE(2) with a box footprint;
 R^3. Checkers: the map's exact motion validator and OMPL's discrete one.
 """
 
+import dataclasses
 import math
 
 import numpy as np
@@ -16,9 +17,13 @@ from ompl import base as ob
 from ompl import geometric as og
 from ompl import util as ou
 
-from ptr_ompl import PathError, PolygonMap, path_from_array, path_to_array
-from ptr_ompl.algorithms.dropin_walker import DropInStats, bisection_order, line_distance, standoff_backoff
-from ptr_ompl.algorithms.taut_dropin import taut_dropin
+from ptr_ompl import ParameterError, PathError, PolygonMap, path_from_array, path_to_array
+from ptr_ompl.adapters import CountingValidityChecker
+from ptr_ompl.algorithms import Budget, DropInCounts, Stats
+from ptr_ompl.algorithms.taut_dropin import METRIC, NONMETRIC, Schedule, Shortcutter, taut_dropin
+from ptr_ompl.algorithms.taut_dropin.path import Segment, SegmentPath
+from ptr_ompl.algorithms.taut_dropin.standoff import line_distance, standoff_backoff
+from ptr_ompl.algorithms.taut_dropin.walk import DiscreteWalker, bisection_order
 from ptr_ompl.postprocessors import POST_PROCESSORS, TautDropIn
 from ptr_ompl.tools.dropin_study import make_maze
 from ptr_ompl.tools.worlds import discrete_space_information
@@ -83,16 +88,25 @@ CHECKERS = {"exact": exact_si, "discrete": lambda world: discrete_space_informat
 
 def check_result(si, path, processor=None):
     """``processor`` (default ``TautDropIn(si)``) on ``path`` in place, then the properties: valid under
-    si's own checker, not longer, start and goal kept exactly."""
+    si's own checker, not longer, start and goal kept exactly; and its count: the validity calls it
+    reports are the calls si's checker saw (counted around it), every one in a phase of its work."""
     before = og.PathGeometric(path)
     processor = TautDropIn(si) if processor is None else processor
-    processor.rewire(path)
+    original = si.getStateValidityChecker()
+    counter = CountingValidityChecker(si, original.isValid)
+    si.setStateValidityChecker(counter)
+    try:
+        processor.rewire(path)
+    finally:
+        si.setStateValidityChecker(original)
     xy0 = path_to_array(before)
     xy1 = path_to_array(path)
     assert path_valid(si, path)
     assert path.length() <= before.length() + 1e-9
     assert np.array_equal(xy1[0], xy0[0]) and np.array_equal(xy1[-1], xy0[-1])
-    assert processor.last_stats.validity_calls >= 0
+    stats = processor.last_stats
+    assert stats.validity_calls == counter.calls >= before.getStateCount()     # the input's states at least
+    assert sum(stats.extras.phase_calls.values()) == stats.validity_calls
 
 
 # -- the pure parts ----------------------------------------------------------------------------------------
@@ -118,21 +132,33 @@ def test_line_distance_and_standoff_backoff():
 
 
 def test_pure_on_a_corridor():
-    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)          # a wall from below
+    wall = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)          # a wall from below
+    seen = []
+
+    def free(p):
+        seen.append(p)
+        return wall(p)
+
     lin = lambda a, b, t: (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
     count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
     pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
-    stats = DropInStats()
-    out = taut_dropin(pts, free, lin, math.dist, count, key=lambda s: s, stats=stats)
+    stats, budget = Stats(), Budget(unit="max_calls")
+    out = taut_dropin(pts, free, lin, math.dist, count, key=lambda s: s, stats=stats, budget=budget)
     assert out[0] is pts[0] and out[-1] is pts[-1]
     length = lambda q: sum(math.dist(q[i], q[i + 1]) for i in range(len(q) - 1))
     assert length(out) < length(pts)
     for a, b in zip(out[:-1], out[1:]):
         n = count(a, b)
-        assert all(free(lin(a, b, j / n)) for j in range(n + 1))
-    assert stats.calls > 0 and not stats.fallback
-    assert set(stats.phase_calls) == {"input", "jumps", "cuts", "gate"}
-    assert sum(stats.phase_calls.values()) == stats.calls and stats.phase_calls["input"] == len(pts)
+        assert all(wall(lin(a, b, j / n)) for j in range(n + 1))
+    # every call counted, once, in the stats and the budget; the input's states first, one call each;
+    # no state asked twice (the cache); the phases add up; a pass for the jumps and one per corner sweep
+    assert stats.validity_calls == len(seen) == budget.used and budget.stopped == ""
+    assert seen[:len(pts)] == pts and len(set(seen)) == len(seen)
+    extras = stats.extras
+    assert isinstance(extras, DropInCounts) and not extras.fallback and extras.cuts > 0
+    assert sum(extras.phase_calls.values()) == stats.validity_calls
+    assert stats.passes == 1 + extras.sweeps and extras.sweeps >= 1
+    assert stats.checks > extras.blocked > 0
 
 
 def _lin(a, b, t):
@@ -175,47 +201,122 @@ def test_farthest_first_probe_pays_for_one_free_motion():
     # states plus the one motion start -> goal (an ascending gallop also paid for 2, 4, 8 states ahead)
     count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.5))
     pts = [(1.0 + i, 5.0 + (-1) ** i) for i in range(9)]
-    stats = DropInStats()
+    stats = Stats()
     out = taut_dropin(pts, lambda p: True, _lin, math.dist, count, key=lambda s: s, stats=stats)
     assert out == [pts[0], pts[-1]]
-    assert stats.calls <= len(pts) + count(pts[0], pts[-1])
+    assert stats.validity_calls <= len(pts) + count(pts[0], pts[-1])
 
 
 def test_min_gain_leaves_corners_that_cannot_pay():
     free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)
     count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
     pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
-    gallop = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, max_sweeps=0)
-    stats = DropInStats()
-    lazy = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, min_gain=1.0, stats=stats)
-    assert stats.cuts == 0 and lazy == gallop
-    stats = DropInStats()
-    taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, min_gain=0.0, stats=stats)
-    assert stats.cuts > 0
+    gallop = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s,
+                         schedule=dataclasses.replace(METRIC, max_sweeps=0))
+    stats = Stats()
+    lazy = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s,
+                       schedule=dataclasses.replace(METRIC, min_gain=1.0), stats=stats)
+    assert stats.extras.cuts == 0 and lazy == gallop
+    stats = Stats()
+    taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, schedule=dataclasses.replace(METRIC, min_gain=0.0),
+                stats=stats)
+    assert stats.extras.cuts > 0
 
 
 def test_long_shortcuts_largest_saving_first_within_the_budget():
-    from ptr_ompl.algorithms.dropin_corners import long_shortcuts
-    from ptr_ompl.algorithms.dropin_walker import DiscreteWalker, Segment
-
     count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
     wall = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 5.0)       # blocks the bottom line only
 
     def run(free, tests):
-        path = [(0.0, 9.0), (0.0, 0.0), (10.0, 0.0), (10.0, 9.0), (12.0, 9.0)]
-        segs = [Segment(a, b, count(a, b), 0, count(a, b)) for a, b in zip(path[:-1], path[1:])]
-        stats = DropInStats()
-        taken = long_shortcuts(path, segs, DiscreteWalker(free, _lin, count, key=lambda s: s, stats=stats),
-                               math.dist, count, tests)
-        assert len(segs) == len(path) - 1 and all(s.x == a and s.y == b for s, a, b in zip(segs, path, path[1:]))
-        return path, taken, stats
+        pts = [(0.0, 9.0), (0.0, 0.0), (10.0, 0.0), (10.0, 9.0), (12.0, 9.0)]
+        walker = DiscreteWalker(free, _lin, count, key=lambda s: s)
+        shortcutter = Shortcutter(pts, walker, math.dist, dataclasses.replace(METRIC, long_tests=tests))
+        taken = shortcutter.long_shortcuts()                   # step 4 alone, on the input
+        path = shortcutter.path
+        assert len(path.segs) == len(path) - 1
+        assert all(s.x == a and s.y == b for s, a, b in zip(path.segs, path.states, path.states[1:]))
+        return path.states, taken, walker.stats
 
     path, taken, _ = run(lambda p: True, 5)
     assert taken == 1 and path == [(0.0, 9.0), (12.0, 9.0)]        # the largest saving is the whole detour
     path, taken, stats = run(wall, 0)
-    assert taken == 0 and stats.calls == 0
+    assert taken == 0 and stats.validity_calls == 0
     path, taken, _ = run(wall, 1)                                    # (0, 9) -> (12, 9) is free: the same
     assert path == [(0.0, 9.0), (12.0, 9.0)]
+
+
+def test_every_segment_lies_on_a_tested_motion_between_its_grid_states():
+    # the path's own structure after all five steps: segment k carries states[k] -> states[k + 1], both grid
+    # states of the motion it lies on (the final gate walks such pieces on that motion's own states)
+    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0) and not (7.0 < p[0] < 8.0 and p[1] > 9.6)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
+    pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (7.5, 9.2), (9.0, 9.0), (9.0, 1.0)]
+    shortcutter = Shortcutter(pts, DiscreteWalker(free, _lin, count, key=lambda s: s), math.dist)
+    out = shortcutter.run()
+    path = shortcutter.path
+    assert out == path.states and len(path.segs) == len(path) - 1 and shortcutter.counts.cuts > 0
+    assert any(not seg.whole for seg in path.segs)          # the cuts left pieces of motions in the path
+    for seg, a, b in zip(path.segs, path.states, path.states[1:]):
+        assert 0 <= seg.i0 < seg.i1 <= seg.n == count(seg.x, seg.y)
+        for i, end in ((seg.i0, a), (seg.i1, b)):
+            assert math.dist(end, _lin(seg.x, seg.y, i / seg.n)) < 1e-12
+
+
+def test_a_cut_and_a_shortcut_keep_the_path_whole():
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
+    pts = [(0.0, 0.0), (0.0, 4.0), (4.0, 4.0), (4.0, 0.0)]
+    path = SegmentPath.of_input(pts, count)
+    p, q = path.segs[0].state(2, _lin), path.segs[1].state(2, _lin)
+    assert path.cut(1, 2, p, q, Segment.motion(p, q, count)) == 2         # (0, 4) gives way to (0, 2), (2, 4)
+    assert path.states == [(0.0, 0.0), (0.0, 2.0), (2.0, 4.0), (4.0, 4.0), (4.0, 0.0)]
+    assert [(s.i0, s.i1, s.n) for s in path.segs] == [(0, 2, 4), (0, 3, 3), (2, 4, 4), (0, 4, 4)]
+    path.shortcut(0, 3, Segment.motion(pts[0], pts[2], count))
+    assert path.states == [(0.0, 0.0), (4.0, 4.0), (4.0, 0.0)] and len(path.segs) == 2 and path.segs[0].whole
+
+
+@pytest.mark.parametrize("options", [dict(dense=-1), dict(margin=1.5), dict(known_slack=0), dict(cache=1),
+                                     dict(standoff=-0.5), dict(tolerance=float("nan")), dict(min_gain=float("inf"))])
+def test_a_schedule_refuses_bad_numbers(options):
+    name = next(iter(options))
+    with pytest.raises(ParameterError, match=f"Schedule.{name}"):
+        Schedule(**options)
+    with pytest.raises(ParameterError, match=f"Schedule.{name}"):
+        dataclasses.replace(METRIC, **options)
+
+
+def test_the_api_doc_gives_the_schedules_as_the_code_has_them():
+    import re
+    from pathlib import Path
+
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "api.md").read_text(encoding="utf-8")
+    rows = dict((m[0], m[1:]) for m in re.findall(r"^\| `(\w+)` \| ([^|]+) \| ([^|]+) \|", doc, re.M))
+    fields = [f.name for f in dataclasses.fields(Schedule)]
+    assert set(fields) <= set(rows)
+    for name in fields:
+        for text, schedule in zip(rows[name], (METRIC, NONMETRIC)):
+            value = getattr(schedule, name)
+            assert (text.strip() == str(value)) if isinstance(value, bool) else float(text) == value, name
+
+
+def test_the_budget_counts_every_validity_call():
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
+    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)
+    pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
+    full = Stats()
+    taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=full)
+    needed = full.validity_calls - full.extras.phase_calls["gate"]     # the final gate runs whatever the budget
+    for cap in (0, 10, 100, needed - 1, needed):
+        stats, budget = Stats(), Budget(cap, unit="max_calls")
+        out = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=stats, budget=budget)
+        for a, b in zip(out[:-1], out[1:]):
+            assert all(free(_lin(a, b, j / count(a, b))) for j in range(count(a, b) + 1))
+        assert budget.used == stats.validity_calls <= full.validity_calls
+        assert stats.stopped == budget.stopped == ("" if cap == needed else "max_calls")
+    assert out == taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s)
+    with pytest.raises(ParameterError, match="max_calls"):
+        taut_dropin(pts, free, _lin, math.dist, count, budget=Budget(10))          # a budget of motion checks
+    with pytest.raises(ParameterError, match="recheck"):
+        taut_dropin(pts, free, _lin, math.dist, count, recheck=0)
 
 
 BOX = (5.0, 0.0, 15.0, 10.0)
@@ -266,7 +367,8 @@ def test_standoff_keeps_cuts_off_the_corners_the_samples_miss():
     for standoff in (0.0, 0.5):
         clipped[standoff] = 0
         for pts in paths:
-            out = taut_dropin(pts, _box_free, _lin, math.dist, count, key=lambda s: s, standoff=standoff)
+            out = taut_dropin(pts, _box_free, _lin, math.dist, count, key=lambda s: s,
+                              schedule=dataclasses.replace(METRIC, standoff=standoff))
             assert all(_box_free(_lin(a, b, j / count(a, b))) for a, b in zip(out[:-1], out[1:])
                        for j in range(count(a, b) + 1))
             clipped[standoff] += any(_clips_box(a, b) for a, b in zip(out[:-1], out[1:]))
@@ -292,6 +394,15 @@ def test_register_and_always_through_si():
     assert POST_PROCESSORS["TautDropIn"] is TautDropIn
 
 
+def test_dropin_stats_is_a_deprecated_name_of_the_extras():
+    si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0, lambda s: not (4.0 < s[0] < 6.0 and s[1] < 8.0))
+    processor = TautDropIn(si)
+    processor.rewire(path_from_array(si, [(1.0, 1.0), (1.0, 9.0), (9.0, 9.0), (9.0, 1.0)]))
+    with pytest.warns(DeprecationWarning, match="last_stats"):
+        extras = processor.dropin_stats
+    assert extras is processor.last_stats.extras and extras.cache_hits > 0
+
+
 @pytest.mark.parametrize("budget", [dict(max_calls=1), dict(max_calls=40), dict(max_time=0.0)])
 def test_budgets_stop_early_and_stay_valid(budget):
     world = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 40), (45, 40)], [(45, 55), (55, 55), (55, 100), (45, 100)]],
@@ -306,7 +417,7 @@ def test_budgets_stop_early_and_stay_valid(budget):
     processor = TautDropIn(si, **budget)
     check_result(si, path, processor)
     assert processor.last_stats.stopped in ("max_calls", "max_time")
-    assert processor.dropin_stats.calls <= unlimited.dropin_stats.calls
+    assert processor.last_stats.validity_calls <= unlimited.last_stats.validity_calls
 
 
 def test_colliding_input_state_raises():
@@ -497,9 +608,8 @@ def test_ptr_lazy_validation_colliding_inputs():
 
 # -- the OMPL class's keywords and the spaces' own rules (issue 16, points 5 and 7) ---------------------------
 
-@pytest.mark.parametrize("knob", ["margin", "tolerance", "max_sweeps", "bisections", "safety", "rounds", "dense",
-                                  "jump_bisections", "standoff", "min_gain", "long_tests"])
-def test_the_rules_constants_are_no_keywords(knob):
+@pytest.mark.parametrize("knob", [f.name for f in dataclasses.fields(Schedule)] + ["schedule", "safety", "rounds"])
+def test_the_schedule_is_no_keyword_of_the_class(knob):
     si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0)
     with pytest.raises(TypeError):
         TautDropIn(si, **{knob: 1})
@@ -507,8 +617,6 @@ def test_the_rules_constants_are_no_keywords(knob):
 
 @pytest.mark.parametrize("recheck", [0, -1, 1.5, True, "2"])
 def test_recheck_must_be_a_positive_integer(recheck):
-    from ptr_ompl import ParameterError
-
     si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0)
     with pytest.raises(ParameterError, match="recheck"):
         TautDropIn(si, recheck=recheck)
@@ -523,7 +631,7 @@ def test_recheck_walks_accepted_motions_on_finer_states():
     plain, careful = TautDropIn(si), TautDropIn(si, recheck=4)
     for processor in (plain, careful):
         check_result(si, path_from_array(si, path_to_array(raw)), processor)
-    assert careful.dropin_stats.calls > plain.dropin_stats.calls
+    assert careful.last_stats.validity_calls > plain.last_stats.validity_calls
 
 
 def _car_si(kind):
@@ -560,9 +668,12 @@ def test_car_spaces_walk_their_own_validators_states(kind):
     processor = TautDropIn(si)
     calls[0] = 0
     changed = processor.rewire(path)
-    stats = processor.dropin_stats
-    assert stats.validator_motions == 0
-    assert calls[0] == stats.calls == sum(stats.phase_calls.values())
+    stats = processor.last_stats
+    assert stats.extras.validator_motions == 0
+    assert calls[0] == stats.validity_calls == sum(stats.extras.phase_calls.values())
+    # the schedule follows the space: corner sweeps and the cache only where it is a metric space (Reeds-Shepp)
+    metric = kind == "reeds"
+    assert (stats.passes > 1) == (stats.extras.sweeps > 0) == (stats.extras.cache_hits > 0) == metric
     states = path.getStates()
     assert all(si.isValid(s) for s in states)
     assert all(si.checkMotion(states[i], states[i + 1]) for i in range(len(states) - 1))   # the path's direction
@@ -573,31 +684,31 @@ def test_car_spaces_walk_their_own_validators_states(kind):
     assert changed == (path.getStateCount() != before.getStateCount() or path.length() != before.length())
 
 
-def test_metric_free_space_drops_the_standoff_and_the_dear_steps():
-    """Dubins is no metric space: the standoff (Heron's formula) is off there, and so are the corner cuts, the
-    jumps' bisection and the cache, with jumps from every second grid state (the NONMETRIC_* constants):
-    taut_dropin runs as with those keywords, and spends fewer calls than the metric schedule without the
-    standoff; Reeds-Shepp is a metric space and keeps them."""
+def test_the_nonmetric_schedule_drops_the_dear_steps():
+    """Dubins is no metric space (Reeds-Shepp is one). The NONMETRIC schedule does without the dear steps:
+    no corner sweeps or cuts, no cache (no hits though a key is given), fewer calls than the metric
+    schedule even without its standoff, and another path."""
     from ptr_ompl.adapters.spaces import space_traits
-    from ptr_ompl.algorithms.taut_dropin import NONMETRIC_DENSE, NONMETRIC_JUMP_BISECTIONS, NONMETRIC_MAX_SWEEPS
 
     assert space_traits(_car_si("dubins")[0]).metric is False
     assert space_traits(_car_si("reeds")[0]).metric is True
     pts = [(0.0, 0.0), (4.0, 6.0), (8.0, 0.0), (12.0, 6.0)]
     count = lambda a, b: max(1, math.ceil(4 * math.dist(a, b)))
     free = lambda p: not (5.0 < p[0] < 7.0 and p[1] > 1.0)
-    cheap = dict(standoff=0.0, max_sweeps=NONMETRIC_MAX_SWEEPS, dense=NONMETRIC_DENSE,
-                 jump_bisections=NONMETRIC_JUMP_BISECTIONS, key=None)
     runs = {}
-    for label, options in (("metric-free", dict(metric=False)), ("cheap", cheap), ("standoff 0", dict(standoff=0.0)),
-                           ("metric", {})):
-        stats = DropInStats()
-        options.setdefault("key", lambda s: s)
-        runs[label] = (taut_dropin(pts, free, _lin, math.dist, count, stats=stats, **options), stats.calls,
-                       stats.cache_hits)
-    assert runs["metric-free"] == runs["cheap"] and runs["metric-free"][2] == 0 < runs["standoff 0"][2]
-    assert runs["metric-free"][1] < runs["standoff 0"][1]
-    assert runs["metric-free"] != runs["metric"]
+    for label, schedule in (("nonmetric", NONMETRIC), ("metric, standoff 0", dataclasses.replace(METRIC, standoff=0.0)),
+                            ("metric", METRIC)):
+        stats = Stats()
+        out = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, schedule=schedule, stats=stats)
+        for a, b in zip(out[:-1], out[1:]):
+            assert all(free(_lin(a, b, j / count(a, b))) for j in range(count(a, b) + 1))
+        runs[label] = out, stats
+    out, stats = runs["nonmetric"]
+    assert stats.extras.sweeps == stats.extras.cuts == stats.extras.cache_hits == 0 and stats.passes == 1
+    metric = runs["metric, standoff 0"][1]
+    assert metric.extras.cuts > 0 and metric.extras.cache_hits > 0
+    assert stats.validity_calls < metric.validity_calls
+    assert out != runs["metric"][0]
 
 
 def test_a_distance_without_the_triangle_inequality_never_lengthens():
@@ -606,7 +717,7 @@ def test_a_distance_without_the_triangle_inequality_never_lengthens():
     pts = [(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (3.0, 1.0)]
     squared = lambda a, b: math.dist(a, b) ** 2
     count = lambda a, b: max(1, math.ceil(4 * math.dist(a, b)))
-    stats = DropInStats()
+    stats = Stats()
     out = taut_dropin(pts, lambda p: True, _lin, squared, count, key=lambda s: s, stats=stats)
     assert sum(squared(p, q) for p, q in zip(out, out[1:])) <= sum(squared(p, q) for p, q in zip(pts, pts[1:]))
-    assert out == pts and stats.fallback
+    assert out == pts and stats.extras.fallback

@@ -8,8 +8,8 @@ two exact geometric algorithms, from a *world* object with the interface of
 * :mod:`.midpoint`: midpoint and bidirectional interpolation.
 * :mod:`.subsequence`: the shortest subsequence (optimal PTR-style shortcuts).
 * :mod:`.vertex_pulling` (with its :mod:`.dense_jumps` step): vertex pulling.
-* :mod:`.taut_dropin` (over :mod:`.dropin_walker`): the drop-in post-processor's algorithm, in
-  validity-checker calls on the discrete validator's own states.
+* :mod:`.taut_dropin` (a subpackage: the shortcutter's steps, its schedule, the path, the walk): the
+  drop-in post-processor's algorithm, in validity-checker calls on the discrete validator's own states.
 * :mod:`.primitives` and :mod:`.options`: the callables and option checks those share;
   :mod:`.budget`: :class:`~.budget.Budget`, the one budget of the iterating ones (a count in a declared
   unit and seconds); :mod:`.stats`: :class:`~.stats.Stats`, the one record of what a call did.

@@ -16,10 +16,9 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters import check_path_states, state_key
-from ..algorithms import DropInCounts
-from ..algorithms.dropin_walker import DropInStats
+from ..algorithms import Budget, DropInCounts
 from ..algorithms.options import check_budgets, check_int
-from ..algorithms.taut_dropin import taut_dropin
+from ..algorithms.taut_dropin import METRIC, NONMETRIC, taut_dropin
 from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
@@ -29,7 +28,7 @@ __all__ = ["TautDropIn"]
 # space.interpolate(s1, s2, mid / nd) in the same bisection queue (OMPL 2.0.1's DiscreteMotionValidator,
 # bound as the bare MotionValidator, and the Dubins and Reeds-Shepp validators that si.setup() installs
 # for those spaces: their interpolate with a cached path is the same computation). Any other validator
-# gets si.checkMotion on every motion accepted: counted in DropInStats.validator_motions; its validity
+# gets si.checkMotion on every motion accepted: counted in DropInCounts.validator_motions; its validity
 # calls happen inside OMPL and are not in phase_calls.
 _REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
 
@@ -46,7 +45,7 @@ class TautDropIn(PathPostProcessor):
     (``space_traits(si).metric``: not Dubins), until its line lies half a
     validator step farther from the blocked state (the checker's samples can
     miss an obstacle corner that a tight motion clips); where it is not, the
-    corner cuts and the jumps' bisection are off too (``NONMETRIC_*``). It never returns a
+    corner cuts and the jumps' bisection are off too (the ``NONMETRIC`` schedule). It never returns a
     longer path and keeps the start and goal states' values exactly. It
     always goes through ``si``, also on a polygon map (it ignores the polygon
     fast path).
@@ -65,9 +64,10 @@ class TautDropIn(PathPostProcessor):
     accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its deprecated name) and ``max_time``
     (seconds): when a budget runs out the search stops, the pieces not yet
     tested are tested, and the best valid path so far is returned. The rules'
-    constants are ``ptr_ompl.algorithms.taut_dropin``'s (``MARGIN``,
-    ``STANDOFF``, ...). ``dropin_stats`` holds the calls, motion tests, cache
-    hits, sweeps and cuts of the last call.
+    numbers are the schedule's (``ptr_ompl.algorithms.taut_dropin.METRIC``, or
+    ``NONMETRIC`` where the space is no metric space). ``last_stats`` holds the
+    validity calls and motion tests of the last call, its ``extras`` the
+    cache hits, sweeps, cuts and the calls per phase.
     """
 
     name = "TautDropIn"
@@ -89,7 +89,13 @@ class TautDropIn(PathPostProcessor):
             max_calls = max_checks
         self.max_calls, self.max_time = check_budgets(max_calls, max_time, "max_calls")
         self.recheck = check_int(recheck, "recheck", 1)        # 1: the validator's own states only
-        self.dropin_stats = DropInStats()
+
+    @property
+    def dropin_stats(self) -> DropInCounts | None:
+        """Deprecated (0.2): the last call's ``last_stats.extras``."""
+        warnings.warn("TautDropIn.dropin_stats is deprecated: use last_stats (validity_calls, checks) and "
+                      "last_stats.extras (the DropInCounts)", DeprecationWarning, stacklevel=2)
+        return self.last_stats.extras
 
     def rewire(self, path: og.PathGeometric) -> bool:
         """Shorten ``path`` in place through ``si``; True iff it changed. See the class docstring."""
@@ -118,8 +124,6 @@ class TautDropIn(PathPostProcessor):
             space.interpolate(a, b, t, scratch)
             return scratch
 
-        dstats = DropInStats()
-        self.dropin_stats = dstats
         if n == 2:
             for i, s in enumerate(states):
                 if not si.isValid(s):
@@ -128,22 +132,16 @@ class TautDropIn(PathPostProcessor):
         # OMPL's DiscreteMotionValidator (the default) is reproduced state for state; any other motion
         # validator (exact, user-written) also has the last word on every motion accepted.
         custom = type(si.getMotionValidator()) not in _REPRODUCED
+        # the one rule that depends on the space (read once by the base class): the standoff's distances
+        # to a line and the dearer steps need a metric
+        schedule = METRIC if self.traits.metric else NONMETRIC
         try:
             out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
-                              key=state_key(si), max_checks=self.max_calls, max_time=self.max_time,
-                              # the one rule that depends on the space (read once by the base class): the
-                              # standoff's distances to a line and the dearer steps need a metric
-                              safety=self.recheck, metric=self.traits.metric, stats=dstats,
+                              schedule=schedule, recheck=self.recheck, key=state_key(si),
+                              budget=Budget(self.max_calls, self.max_time, unit="max_calls"), stats=stats,
                               check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
-        stats.checks = dstats.motions
-        stats.validity_calls = dstats.calls
-        stats.passes = dstats.sweeps
-        stats.stopped = dstats.stopped and ("max_calls" if dstats.stopped == "max_checks" else dstats.stopped)
-        stats.extras = DropInCounts(phase_calls=dict(dstats.phase_calls), blocked=dstats.blocked,
-                                    cache_hits=dstats.cache_hits, sweeps=dstats.sweeps, cuts=dstats.cuts,
-                                    fallback=dstats.fallback, validator_motions=dstats.validator_motions)
         if len(out) == len(states) and all(a is b for a, b in zip(out, states)):
             return False
         new_path = og.PathGeometric(si, list(out))

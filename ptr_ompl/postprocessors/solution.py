@@ -28,7 +28,7 @@ class SimplifyResult:
     ``seconds`` its wall time, ``length_before``/``length_after`` the path's
     length (``path.length()``) before and after, ``changed`` whether the path
     changed. ``validity_calls`` counts the ``si.isValid`` calls the method made
-    (TautDropIn's ``dropin_stats.calls``: each checked state once, its cache
+    (TautDropIn's ``last_stats.validity_calls``: each checked state once, its cache
     hits not counted); None for the other methods, which test motions through
     ``si.checkMotion`` and whose validity calls happen inside OMPL's motion
     validator, out of ptr_ompl's reach. ``motion_checks`` counts the motion

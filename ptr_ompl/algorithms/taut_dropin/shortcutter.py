@@ -1,0 +1,507 @@
+"""The shortcutter: TautDropIn's steps on one path, in order, one method each; and :func:`taut_dropin`.
+
+Every motion is tested by the walk (:class:`~.walk.DiscreteWalker`: OMPL's
+discrete validator's own states, cached), every path segment lies on a
+tested motion (:mod:`.path`: grid states), and the numbers come from a
+:class:`~.schedule.Schedule`. The steps (:class:`Shortcutter`, methods of the
+same names):
+
+1. **Input states.** Every input state is tested (one call each, whatever
+   the budget); input motions are tested only as far as the output keeps
+   them (lazy validation).
+2. **Greedy galloping jumps** over the input's states and the grid states of
+   its motions (every ``dense`` pieces). From an anchor ``a`` the probes
+   ``a + 2, a + 4, a + 8, ...`` and the last state are tested farthest first
+   until one is free (a blocked probe costs a few calls, a free one its
+   length, so the search pays for one free motion, not for every doubling;
+   a free far probe jumps to the other side of an obstacle), then
+   ``jump_bisections`` rounds of bisection towards the blocked probe above.
+3. **Corner cuts.** At every interior vertex ``v`` (legs to ``a`` and ``b``)
+   the corner is cut by the motion between the grid states ``k`` pieces from
+   ``v`` on both legs; the largest ``k`` first (it merges ``v`` away;
+   accepted only if the same cut continued further out, into the
+   neighbouring segments, is free too), else ``k`` is bisected
+   (``bisections`` rounds). Only that short motion is tested, never the
+   legs. A corner whose merge would gain less than ``min_gain`` times the
+   path's length is left alone (its tests would cost more than it can give).
+   ``max_sweeps`` sweeps at most, fewer when one gains less than
+   ``tolerance``.
+4. **Long shortcuts.** The motions between two vertices of the path that
+   would save the most (at least ``long_gain`` of the length) are tested,
+   largest saving first, ``long_tests`` at most (a blocked one costs a few
+   calls): a free one leaves the homotopy class that the input and the
+   greedy jumps stayed in (an RRT path around the far side of an obstacle);
+   then step 3 again.
+5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
+   rounding); if one fails, the path of step 2 is returned.
+
+In steps 2 and 3 every motion limited by a blocked one backs off by the
+standoff (:mod:`.standoff`, the safety rule). ``recheck`` > 1 adds a walk on
+``recheck`` times as many states to every accepted motion (off by default: on
+the generated mazes it cost more calls than simplifyMax's total and still
+collided at 10x in every result; the standoff did not). One round of steps
+2-4: a second round's jumps over the cut path cost a full walk of it and were
+not measured to pay.
+
+Budget (validity calls, and seconds): when it runs out, the search stops (in
+step 2: the input is returned unchanged; later: the path so far); the final
+gate still runs, so the result is always valid. Colliding input: an invalid
+input state raises ``ValueError``; a blocked input motion that no jump passes
+over raises ``ValueError``; one that a tested jump passes over is dropped and
+the result is valid. A valid input is never refused: where a piece between
+two grid states of an input motion fails on states of its own (its walk need
+not hit the motion's states), step 2 runs again over the input's vertices only.
+"""
+
+from __future__ import annotations
+
+import heapq
+
+from ..budget import Budget, Exhausted
+from ..options import check_int
+from ..stats import Stats
+from ...errors import ParameterError
+from .path import Segment, SegmentPath, path_length
+from .schedule import METRIC
+from .standoff import line_distance, standoff_backoff
+from .walk import DiscreteWalker
+
+__all__ = ["Shortcutter", "taut_dropin"]
+
+_NO_GAIN = object()        # a corner cut's test answer for a cut not worth testing
+
+
+class _BlockedInput(ValueError):
+    """Step 2 found a piece of the input it could neither pass over nor walk."""
+
+
+class Shortcutter:
+    """TautDropIn's steps on the input ``points``: :meth:`run` calls them in order.
+
+    ``walker`` tests the motions (and counts into its ``stats``), ``distance``
+    is the space's metric, ``schedule`` a :class:`~.schedule.Schedule`,
+    ``recheck`` the refinement of an extra walk on accepted motions (1: none).
+    ``path`` is the :class:`~.path.SegmentPath` the steps change, at first
+    the input's (each segment a whole input motion).
+    """
+
+    def __init__(self, points, walker, distance, schedule=METRIC, recheck=1):
+        self.points = points
+        self.walker = walker
+        self.interpolate, self.segment_count = walker.interpolate, walker.segment_count
+        self.distance = distance
+        self.schedule = schedule
+        self.recheck = recheck
+        self.stats, self.counts = walker.stats, walker.counts
+        self.path = SegmentPath.of_input(points, self.segment_count)
+
+    def run(self):
+        """Steps 1 to 5; the shortened path's states (``points`` itself when nothing was gained)."""
+        points, distance = self.points, self.distance
+        self.input_states()
+        input_length = path_length(points, distance)
+        try:
+            self.greedy_jumps()
+        except Exhausted:
+            self.stats.stopped = self.walker.budget.stopped
+            self._tally("jumps")
+            return points                            # the input, unchanged (nothing verified beyond its states)
+        self._tally("jumps")
+        base = list(self.path.states)
+        if path_length(base, distance) > input_length:
+            # A jump a -> c is no longer than a -> b -> c wherever the triangle inequality holds in the path's
+            # direction (R^n, SE(2), and Dubins too: the curve through b is one way from a to c); the guard
+            # stands for a space whose distance breaks it: the input is returned, never a longer path.
+            self.counts.fallback = True
+            return points
+        try:
+            self.corner_cuts(path_length(base, distance))
+            if self.schedule.long_tests and self.long_shortcuts():
+                self.corner_cuts(self.path.length(distance))
+        except Exhausted:
+            self.stats.stopped = self.walker.budget.stopped
+        self._tally("cuts")                          # steps 3 and 4
+        return self.final_gate(base)
+
+    def _tally(self, phase):
+        """Charge the validity calls made since the last tally to ``phase`` in ``phase_calls``."""
+        phases = self.counts.phase_calls
+        phases[phase] = phases.get(phase, 0) + self.stats.validity_calls - sum(phases.values())
+
+    # -- 1. input states ----------------------------------------------------------------------------------
+
+    def input_states(self):
+        """Step 1: test every input state, whatever the budget; ValueError names the first invalid one."""
+        walker = self.walker
+        walker.under_budget = False
+        for i, x in enumerate(self.points):
+            if not walker.valid(x):
+                raise ValueError(f"state {i} of the input path is invalid")
+        walker.under_budget = True
+        self._tally("input")
+
+    # -- 2. greedy galloping jumps ------------------------------------------------------------------------
+
+    def greedy_jumps(self):
+        """Step 2: greedy galloping jumps over the path's states and its grid states every ``dense`` pieces."""
+        self.stats.passes += 1
+        dense = self.schedule.dense
+        try:
+            self.path = self._jump_round(self.path, dense)
+        except _BlockedInput:
+            if not dense:
+                raise
+            # A piece between grid states of an input motion is walked on states of its own, which can
+            # fall where the motion's own states did not (a valid input is not refused for that): the
+            # jumps again over the input's vertices only, where a piece is a whole input motion.
+            self.path = self._jump_round(self.path, 0)
+
+    def _jump_round(self, path, dense):
+        """The path the greedy jumps make over ``path``'s candidates (:class:`~.path.GridStates`)."""
+        cand = path.grid_states(dense, self.interpolate)
+        kept, a = [0], 0
+        while a < len(cand) - 1:
+            a = self._jump_from(cand, a)
+            kept.append(a)
+        return cand.path(kept, self.segment_count)
+
+    def _jump_from(self, cand, a):
+        """Where the jump from candidate ``a`` lands (``a + 1`` at least).
+
+        Raises ``_BlockedInput`` (a ValueError) when not even ``a -> a + 1``
+        is free: the input collides there and nothing jumps over it.
+        """
+        walker, schedule, n = self.walker, self.schedule, len(cand)
+        blocked = {}                     # index -> fraction of the blocked state along a -> index
+        free = set()
+
+        def free_to(j):
+            ok, t = walker.motion(cand[a], cand[j])
+            if ok:
+                free.add(j)
+            else:
+                blocked[j] = t
+            return ok
+
+        # Probes a + 2, a + 4, a + 8, ... and the last state, farthest first: a blocked one costs a few
+        # calls, a free one its length, so the farthest free one is found paying for one free motion (and
+        # a free far probe jumps to the other side of an obstacle: a shorter homotopy class, often); then
+        # bisection towards the blocked probe above it.
+        probes, gap = [], 2
+        while a + gap < n - 1:
+            probes.append(a + gap)
+            gap *= 2
+        if a + 1 < n - 1:
+            probes.append(n - 1)
+        best, upper = None, None
+        for j in reversed(probes):
+            if free_to(j):
+                best = j
+                break
+            upper = j
+        if best is not None and upper is not None:
+            lo, hi = best, upper
+            rounds = 0
+            while hi - lo > 1 and rounds < schedule.jump_bisections:
+                rounds += 1
+                mid = (lo + hi) // 2
+                if free_to(mid):
+                    lo = best = mid
+                else:
+                    hi = mid
+        # The standoff: a jump limited by a blocked one past it may graze what blocked that one: back off
+        # `margin` states, or until the line keeps `standoff` steps farther from the nearest blocked state,
+        # and test it.
+        margin = schedule.margin
+        above = [j for j in blocked if best is not None and j > best]
+        if schedule.standoff:
+            near = [min(above)] if above else []
+        else:
+            near = [best + d for d in range(1, margin + 1) if best + d in blocked] if best is not None else []
+        if margin and near and best > a + 1:
+            back = best - self._jump_backoff(cand, a, best, near[0], blocked[near[0]])
+            # a jump already tested free a little further back costs nothing; the corner cuts recover the length
+            known = [j for j in free if a + 1 < j <= back]
+            if known and back - max(known) <= max(1, (best - a) // schedule.known_slack):
+                back = max(known)
+            for _ in range(schedule.retries):
+                if back <= a + 1 or free_to(back):
+                    break
+                back -= 1
+            else:
+                back = a + 1
+            best = back if back > a + 1 else None
+        # `recheck` > 1: the finer walk too, backing off until one passes
+        recheck = self.recheck
+        while best is not None and best > a + 1 and recheck > 1 and not walker.motion(cand[a], cand[best],
+                                                                                         refine=recheck)[0]:
+            best -= 1
+            while best > a + 1 and not free_to(best):
+                best -= 1
+        if best is None or best == a + 1:
+            if not walker.motion(cand[a], cand[a + 1])[0]:
+                raise _BlockedInput(f"segment {a} -> {a + 1} of the input is blocked and no jump passes over it")
+            best = a + 1
+        return best
+
+    def _jump_backoff(self, cand, a, best, jb, t):
+        """How many states the jump ``a -> best`` backs off: enough to pass ``standoff`` steps farther from the state
+        that blocked ``a -> jb`` (at fraction ``t``) than ``a -> best`` does, at least ``margin``."""
+        schedule, distance = self.schedule, self.distance
+        if not schedule.standoff:
+            return schedule.margin
+        x, y = cand[a], cand[jb]
+        g = y if t >= 1.0 else self.interpolate(x, y, t)
+        step = distance(x, y) / max(1, int(self.segment_count(x, y)))
+
+        def lines(m):
+            return None if best - m <= a + 1 else line_distance(g, x, cand[best - m], distance)
+
+        return standoff_backoff(g, lines, schedule.standoff * step, schedule.margin)
+
+    # -- 3. corner cuts -----------------------------------------------------------------------------------
+
+    def corner_cuts(self, current):
+        """Step 3: up to ``max_sweeps`` sweeps of corner cuts over the path of length ``current``; its new length."""
+        schedule, distance, path = self.schedule, self.distance, self.path
+        states = path.states                         # changed in place by path.cut
+        for _ in range(schedule.max_sweeps):
+            self.counts.sweeps += 1
+            self.stats.passes += 1
+            before = current
+            i = 1
+            while i < len(states) - 1:
+                a, v, b = states[i - 1], states[i], states[i + 1]
+                if schedule.min_gain and distance(a, v) + distance(v, b) - distance(a, b) < schedule.min_gain * current:
+                    i += 1               # no cut here can gain what its tests would cost
+                    continue
+                cut = self._cut_corner(i)
+                if cut is None:
+                    i += 1
+                    continue
+                k, p, q = cut
+                gain = distance(a, v) + distance(v, b) - distance(a, p) - distance(p, q) - distance(q, b)
+                if gain <= 1e-12 * current:          # rounding, not a gain
+                    i += 1
+                    continue
+                self.counts.cuts += 1
+                added = path.cut(i, k, p, q, Segment.motion(p, q, self.segment_count))
+                current -= gain
+                i += max(1, added)
+            if before - current <= schedule.tolerance * before:
+                break
+        return current
+
+    def _cut_corner(self, i):
+        """The cut of the corner at vertex ``i``: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from it along its legs.
+
+        The largest ``k`` (which merges the vertex away) is tried first, then
+        ``k`` is bisected; the accepted ``k`` is backed off from the last
+        blocked one by ``margin`` grid steps, or more: until its line lies
+        ``standoff`` validator steps farther from the blocked state than the
+        largest free cut's; and re-tested.
+        """
+        schedule, distance, interpolate, walker = self.schedule, self.distance, self.interpolate, self.walker
+        margin, standoff, recheck = schedule.margin, schedule.standoff, self.recheck
+        a, v, b = self.path.states[i - 1], self.path.states[i], self.path.states[i + 1]
+        left, right = self.path.segs[i - 1], self.path.segs[i]
+        kmax = min(left.pieces, right.pieces)
+        if kmax < 1:
+            return None
+        step = min(distance(left.x, left.y) / left.n, distance(right.x, right.y) / right.n)
+
+        def points(k):
+            p = a if k == left.pieces else left.state(left.i1 - k, interpolate)
+            q = b if k == right.pieces else right.state(right.i0 + k, interpolate)
+            return p, q
+
+        def gains(p, q):
+            # measured in the path's direction before any test: a cut no shorter than the legs it replaces
+            # (in Dubins: a loop; in a metric space: collinear legs) is not worth its calls
+            around = distance(p, v) + distance(v, q)
+            return around - distance(p, q) > schedule.cut_gain * around
+
+        def test(k):
+            p, q = points(k)
+            return p, q, (self._blocked_state(p, q) if gains(p, q) else _NO_GAIN)
+
+        p, q, hit = test(kmax)
+        lo, hi = 0, kmax
+        found = None
+        if hit is _NO_GAIN:
+            hit = None                               # no merge: bisect below it
+        elif hit is None:
+            # A merge has no blocked cut beyond it to back off from: probe the line a few grid steps
+            # further out (into the neighbouring segments) and merge only if it is free too.
+            m = margin
+            if margin and standoff:
+                need = standoff * step
+                while m < schedule.max_backoff:
+                    probe = self.path.outer_probe(i, m, interpolate)
+                    if probe is None or 0.5 * (line_distance(probe[0], p, q, distance)
+                                               + line_distance(probe[1], p, q, distance)) >= need:
+                        break
+                    m += 1
+            probe = self.path.outer_probe(i, m, interpolate) if margin else None
+            if probe is not None:
+                hit = self._blocked_state(probe[0], probe[1])
+            if hit is None and (recheck == 1 or walker.motion(p, q, refine=recheck)[0]):
+                return kmax, p, q
+            lo, hi, found = kmax, kmax + 1, (kmax, p, q)
+        rounds = 0
+        while hi - lo > 1 and rounds < schedule.bisections:
+            rounds += 1
+            mid = (lo + hi) // 2
+            p, q, blocked_at = test(mid)
+            if blocked_at is None:
+                lo, found = mid, (mid, p, q)
+            elif blocked_at is _NO_GAIN:
+                hi = mid
+            else:
+                hi, hit = mid, blocked_at
+        if found is None:
+            return None
+        back = margin
+        if standoff and hit is not None and margin:
+            def lines(m):
+                if lo - m < 1:
+                    return None
+                pm, qm = points(lo - m)
+                return line_distance(hit, pm, qm, distance)
+
+            back = standoff_backoff(hit, lines, standoff * step, margin)
+        k = lo - back
+        for k in range(k, max(0, k - schedule.retries), -1):
+            p, q = points(k)
+            if gains(p, q) and walker.valid(p) and walker.valid(q) and walker.motion(p, q, refine=recheck)[0]:
+                return k, p, q
+        return None
+
+    def _blocked_state(self, p, q):
+        """None if ``p`` and the motion ``p -> q`` are valid, else the first invalid state found."""
+        walker = self.walker
+        if not walker.valid(p):
+            return p
+        free, t = walker.motion(p, q)
+        if free:
+            return None
+        return q if t >= 1.0 else self.interpolate(p, q, t)
+
+    # -- 4. long shortcuts --------------------------------------------------------------------------------
+
+    def long_shortcuts(self):
+        """Step 4: the motions between vertices that would save the most, largest saving first; how many were taken.
+
+        At most ``long_tests`` are tested. A blocked one costs a few calls, a
+        free one leaves the homotopy class the input and the greedy jumps
+        stayed in. One that would save less than ``long_gain`` of the length
+        is not tried: within one homotopy class a shortcut between vertices of
+        a cut path only gives up the corners' standoff.
+        """
+        distance, path, walker = self.distance, self.path, self.walker
+        long_gain, tests = self.schedule.long_gain, self.schedule.long_tests
+        states = path.states
+        taken = 0
+        n = len(states)
+        arc = [0.0]
+        for k in range(n - 1):
+            arc.append(arc[-1] + distance(states[k], states[k + 1]))
+        need = long_gain * arc[-1]
+        # Savings only shrink as the path shortens, so a saving computed once is an upper bound: a lazy
+        # max-heap keyed on it, each popped pair's saving recomputed on today's path before it is tested.
+        heap = []
+        for i in range(n - 2):
+            for j in range(i + 2, n):
+                if arc[j] - arc[i] >= need:              # a pair spanning less cannot save enough
+                    saving = arc[j] - arc[i] - distance(states[i], states[j])
+                    if saving >= need:
+                        heap.append((-saving, -i, -j, id(states[i]), id(states[j]), states[i], states[j]))
+        heapq.heapify(heap)
+        where = {id(x): k for k, x in enumerate(states)}
+        while tests > 0 and heap:
+            _, ni, nj, ia, ib, x, y = heapq.heappop(heap)     # ties: the later pair first, as a sort would
+            if ia not in where or ib not in where:
+                continue                                 # a vertex a shortcut taken has removed
+            i, j = where[ia], where[ib]
+            saving = arc[j] - arc[i] - distance(x, y)
+            if saving < long_gain * arc[-1]:
+                continue
+            if heap and saving < -heap[0][0]:
+                heapq.heappush(heap, (-saving, ni, nj, ia, ib, x, y))   # another pair may save more now
+                continue
+            tests -= 1
+            if walker.motion(x, y)[0]:
+                path.shortcut(i, j, Segment.motion(x, y, self.segment_count))
+                taken += 1
+                arc = [0.0]
+                for k in range(len(states) - 1):
+                    arc.append(arc[-1] + distance(states[k], states[k + 1]))
+                where = {id(v): k for k, v in enumerate(states)}
+        return taken
+
+    # -- 5. final gate ------------------------------------------------------------------------------------
+
+    def final_gate(self, base):
+        """Step 5: test the pieces the path keeps, whatever the budget; the path, or ``base`` if one fails.
+
+        A piece that is not a whole tested motion is tested as OMPL would
+        test it (mostly cache hits, up to rounding). Never longer than
+        ``base`` (the path of step 2); the start and goal are the input's.
+        """
+        walker, distance = self.walker, self.distance
+        states, segs = self.path.states, self.path.segs
+        walker.under_budget = False
+        for k in range(len(states) - 1):
+            if not segs[k].whole:
+                x = states[k + 1]
+                if not (walker.valid(x) and walker.motion(states[k], x)[0]):
+                    self.counts.fallback = True
+                    self._tally("gate")
+                    return base
+        self._tally("gate")
+        out = list(states)
+        if path_length(out, distance) > path_length(base, distance):
+            return base
+        out[0], out[-1] = self.points[0], self.points[-1]
+        return out
+
+
+def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, schedule=METRIC, recheck=1, key=None,
+                budget=None, stats=None, check_motion=None, probe=None):
+    """Shorten a valid path cheaply in validity calls; return the new list of states.
+
+    ``points`` are the input states (start and goal are returned as the same
+    objects). The caller supplies, for opaque states: ``is_valid(x)``, the
+    user's validity checker (the only thing that costs); ``interpolate(a, b,
+    t)``, a new state on the space's geodesic; ``distance(a, b)``, the
+    space's metric; ``segment_count(a, b)``, how many pieces a discrete motion
+    validator cuts ``a -> b`` into (OMPL's ``validSegmentCount``); ``key(x)``,
+    a hashable key of a state's values (None: no cache; the cache is off
+    anyway where ``schedule.cache`` is False).
+
+    ``schedule`` (a :class:`~.schedule.Schedule`: :data:`~.schedule.METRIC`,
+    or :data:`~.schedule.NONMETRIC` where the space is no metric space)
+    gives the steps' numbers; ``recheck`` (an integer >= 1) walks every
+    accepted motion also on ``recheck`` times the validator's states;
+    ``budget`` (a :class:`~ptr_ompl.algorithms.budget.Budget` in unit
+    ``max_calls``) bounds the validity calls and seconds; ``stats`` (a
+    :class:`~ptr_ompl.algorithms.stats.Stats`) is filled in: ``checks``,
+    ``validity_calls``, ``passes`` (1 + the corner sweeps), ``stopped`` and
+    ``extras`` (:class:`~ptr_ompl.algorithms.stats.DropInCounts`).
+    ``check_motion(a, b)``, when given, must also accept every motion (a
+    non-discrete motion validator); ``probe(a, b, t)`` gives a state for one
+    validity test only (a reused scratch state; default ``interpolate``). See
+    the module docstring for the steps, budgets and what a colliding input
+    gets (``ValueError``, or dropped).
+    """
+    recheck = check_int(recheck, "recheck", 1)
+    budget = budget if budget is not None else Budget(unit="max_calls")
+    if budget.unit != "max_calls":
+        raise ParameterError(f"taut_dropin counts validity calls: its budget's unit is max_calls, not {budget.unit}")
+    stats = stats if stats is not None else Stats()
+    walker = DiscreteWalker(is_valid, interpolate, segment_count, key if schedule.cache else None, stats=stats,
+                            budget=budget, check_motion=check_motion, probe=probe)
+    points = list(points)
+    if len(points) < 3:
+        return points
+    return Shortcutter(points, walker, distance, schedule, recheck).run()
