@@ -45,10 +45,10 @@ class TautDropIn(PathPostProcessor):
     (``space_traits(si).metric``: not Dubins), until its line lies half a
     validator step farther from the blocked state (the checker's samples can
     miss an obstacle corner that a tight motion clips); where it is not, the
-    corner cuts and the jumps' bisection are off too (the ``NONMETRIC`` schedule). It never returns a
-    longer path and keeps the start and goal states' values exactly. It
-    always goes through ``si``, also on a polygon map (it ignores the polygon
-    fast path).
+    corner cuts and the jumps' bisection are off too (the ``NONMETRIC``
+    schedule). It never returns a longer path and keeps the start and goal
+    states' values exactly. It always goes through ``si``, also on a polygon
+    map (it ignores the polygon fast path).
 
     Input: every state is tested (a colliding state raises
     :class:`~ptr_ompl.errors.PathError`); input motions are tested only as
@@ -61,9 +61,10 @@ class TautDropIn(PathPostProcessor):
     safety against speed: every motion accepted is also walked on ``recheck``
     times the validator's states (``recheck=10`` tests what OMPL's re-check at
     a tenth of the resolution tests, at up to ten times the calls of each
-    accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its deprecated name) and ``max_time``
-    (seconds): when a budget runs out the search stops, the pieces not yet
-    tested are tested, and the best valid path so far is returned. The rules'
+    accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its
+    deprecated name) and ``max_time`` (seconds): when a budget runs out the
+    search stops, the pieces not yet tested are tested, and the best valid
+    path so far is returned. The rules'
     numbers are the schedule's (``ptr_ompl.algorithms.taut_dropin.METRIC``, or
     ``NONMETRIC`` where the space is no metric space). ``last_stats`` holds the
     validity calls and motion tests of the last call, its ``extras`` the
