@@ -167,8 +167,8 @@ def _lin(a, b, t):
 
 def test_a_valid_input_is_not_refused_when_a_piece_of_it_walks_other_states():
     # The input's motions are valid on their own grid states, but any other motion is walked on states of
-    # its own (here: off the integers) and the 'wires' between the input's grid states block it. Step 1
-    # lands mid-segment (the disc stops the jump from P0 beyond (4, 0)), where neither a jump nor the
+    # its own (here: off the integers) and the 'wires' between the input's grid states block it. Step 2 (the
+    # greedy jumps) lands mid-segment (the disc stops the jump from P0 beyond (4, 0)), where neither a jump nor the
     # piece to the next grid state passes: it used to raise 'segment 12 -> 13 of the input is blocked'
     # (found on an R^3 RRT path, hypothesis seed 1779 of test_r3_slab_with_hole, where a piece's
     # validSegmentCount rounded up past the motion's own spacing).
@@ -344,7 +344,7 @@ def _clips_box(a, b):
 
 
 def _box_detours(n, seed):
-    """``n`` 5-point paths over a box (step 1), valid on a 50x finer walk."""
+    """``n`` 5-point paths over a box (a validator step of 1), valid on a 50x finer walk."""
     import random
     rng = random.Random(seed)
     count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
