@@ -193,7 +193,7 @@ def _measure(method, space, free, resolution, raw, fine, seed, repeats):
         else:
             processor = TautDropIn(si)
             processor.rewire(path)
-            stats = processor.dropin_stats
+            stats = processor.last_stats.extras
         elapsed = time.process_time() - t
         if best is None:
             best = {"length": path.length(), "calls": checker.calls, "time": elapsed, "checker": checker.seconds,

@@ -11,7 +11,7 @@ at resolution 0.01. Reported per map and method: median validity-checker calls
 whose results all pass the run's own checker, median time, and how many
 results collide when re-checked on the same states at 10x the resolution
 (0.001) and exactly (``world.segment_free`` on every segment). A second table
-gives a drop-in post-processor's median calls per phase (``DropInStats.phase_calls``:
+gives a drop-in post-processor's median calls per phase (``DropInCounts.phase_calls``:
 input validation, jumps, corner cuts, final gate). ``--mazes N``: generated raster
 mazes with a pixel checker instead (:func:`run_mazes`).
 """
@@ -55,7 +55,7 @@ def _run_method(si, path, method):
             kwargs[key] = None if value == "None" else (float(value) if "." in value else int(value))
         processor = POST_PROCESSORS[name](si, **kwargs)
         processor.rewire(path)
-        return getattr(processor, "dropin_stats", None)
+        return processor.last_stats.extras             # TautDropIn's DropInCounts, else None
 
 
 def _path_length(xy):

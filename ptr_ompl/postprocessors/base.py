@@ -67,12 +67,18 @@ class PathPostProcessor:
         keeps as they are and tests every motion it creates.
     ``exact_route`` (default True)
         Take the exact polygon route when the checkers in force allow it.
+    ``checks_own_input`` (default False)
+        The method tests the input itself as its work goes, always (TautDropIn:
+        every state, and the input motions the result keeps, spending its
+        budget on them; a colliding one it needs raises ``PathError``): step 1
+        then only reads the path, and tests the states of a 2-state path.
     """
 
     name: str | None = None
     budgets: tuple[str, ...] = ()
     lazy_input_check = False
     exact_route = True
+    checks_own_input = False
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True) -> None:
         if not isinstance(si, ob.SpaceInformation):
@@ -153,7 +159,10 @@ class PathPostProcessor:
         data = core.read_input(path)
         core.stats.length_before = data.length
         lazy = self.check_input and data.xy is None and self.lazy_input_check and data.n >= 3
-        if lazy:
+        if self.checks_own_input:
+            if data.n < 3:
+                core.validate_states(data)
+        elif lazy:
             core.validate_states(data)
         elif self.check_input:
             core.validate_input(data)
