@@ -16,7 +16,8 @@ from ptr_ompl import PathError, PolygonMap, StateSpaceError
 from ptr_ompl.algorithms.taut_string import homotopic_shortest_path, homotopic_shortest_path_length
 from ptr_ompl.postprocessors.taut_string import HomotopicShortestPath
 from ptr_ompl.adapters import path_from_array, path_to_array
-from ptr_ompl import shortest_path, shortest_path_length
+from ptr_ompl import shortest_path
+from ptr_ompl.maps import shortest_path_length
 from worlds import obstacles, polyline_length, probe_world, worlds_with_paths
 
 ou.setLogLevel(ou.LogLevel.LOG_WARN)

@@ -120,7 +120,8 @@ def test_rrt_on_an_image_map_and_every_post_processor_stays_exactly_valid(tmp_pa
     from ompl import geometric as og
     from ompl import util as ou
 
-    from ptr_ompl import POST_PROCESSORS, homotopic_shortest_path, path_to_array, shortest_path
+    from ptr_ompl import POST_PROCESSORS, path_to_array, shortest_path
+    from ptr_ompl.algorithms import homotopic_shortest_path
     from worlds import rrt_path
 
     grid = maze_grid(6, corridor=4, wall=2)

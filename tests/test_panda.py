@@ -111,7 +111,7 @@ def test_seconds_per_check_is_a_positive_time(scene):
 
 def test_a_missing_urdf_is_named(tmp_path):
     missing = tmp_path / "nowhere.urdf"
-    with pytest.raises(ptr_ompl.RobotError, match="nowhere.urdf': no such file"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match="nowhere.urdf': no such file"):
         PandaScene(missing)
 
 
@@ -123,24 +123,24 @@ def test_a_missing_urdf_is_named(tmp_path):
 def test_a_file_that_is_not_a_7_joint_urdf_is_named(tmp_path, text, message):
     urdf = tmp_path / "arm.urdf"
     urdf.write_text(text, encoding="utf-8")
-    with pytest.raises(ptr_ompl.RobotError, match=message):
+    with pytest.raises(ptr_ompl.errors.RobotError, match=message):
         PandaScene(urdf)
 
 
 def test_a_start_in_collision_is_named():
-    with pytest.raises(ptr_ompl.RobotError, match=r"start configuration \(0, 0, 0, -2\.356.* is in collision: link .* penetrates shelf"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match=r"start configuration \(0, 0, 0, -2\.356.* is in collision: link .* penetrates shelf"):
         PandaScene(start=with_joint(1, 0.0))
 
 
 def test_a_goal_outside_the_joint_limits_is_named():
-    with pytest.raises(ptr_ompl.RobotError, match=r"goal configuration \(0, -0\.785, 0, 1, .* lies outside the joint limits"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match=r"goal configuration \(0, -0\.785, 0, 1, .* lies outside the joint limits"):
         PandaScene(goal=with_joint(3, 1.0))
-    with pytest.raises(ptr_ompl.RobotError, match="must be 7 finite joint values"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match="must be 7 finite joint values"):
         PandaScene(goal=(0.0, math.nan, 0, 0, 0, 0, 0))
 
 
 def test_an_unknown_query_is_named():
-    with pytest.raises(ptr_ompl.RobotError, match="query 'kitchen' is not one of"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match="query 'kitchen' is not one of"):
         PandaScene(query="kitchen")
 
 
@@ -154,5 +154,5 @@ def test_close_twice_is_harmless():
     scene = PandaScene()
     scene.close()
     scene.close()
-    with pytest.raises(ptr_ompl.RobotError, match="the Panda scene is closed"):
+    with pytest.raises(ptr_ompl.errors.RobotError, match="the Panda scene is closed"):
         scene.is_valid(HOME)

@@ -10,7 +10,8 @@ from ompl import geometric as og
 from ompl import util as ou
 
 import ptr_ompl
-from ptr_ompl import PathError, PolygonMap, PostTriangularRewiring, StateSpaceError, post_triangular_rewiring
+from ptr_ompl import PathError, PolygonMap, PostTriangularRewiring, StateSpaceError
+from ptr_ompl.algorithms import post_triangular_rewiring
 from ptr_ompl.adapters import path_from_array, path_to_array
 from worlds import bounded_si, polyline_length, worlds_with_paths
 

@@ -11,7 +11,8 @@ from hypothesis import assume, given, settings
 from hypothesis import strategies as st
 
 from ptr_ompl import MapError, PathError, PolygonMap, PtrOmplError
-from ptr_ompl import shortest_path, shortest_path_length
+from ptr_ompl import shortest_path
+from ptr_ompl.maps import shortest_path_length
 from worlds import obstacles, polyline_length
 
 

@@ -1,6 +1,5 @@
 """ptr_ompl.simplify_solution: the setup's own path shortened in place, the pick by setup, the counts, bad input."""
 
-import dataclasses
 
 import numpy as np
 import pytest
@@ -65,7 +64,7 @@ def test_on_a_polygon_map_setup_it_picks_vertex_pulling_and_changes_the_setups_p
     assert result.length_after == pytest.approx(ss.getSolutionPath().length())
     assert result.changed and result.length_after < result.length_before
     assert WALL.path_free(after) and after[0].tolist() == before[0].tolist() and after[-1].tolist() == before[-1].tolist()
-    assert result.validity_calls is None and result.motion_checks > 0 and result.seconds >= 0.0
+    assert result.validity_calls == 0 and result.motion_checks > 0 and result.seconds >= 0.0
 
 
 def test_on_a_users_own_checker_it_picks_taut_dropin_and_counts_the_checkers_calls():
@@ -120,7 +119,10 @@ def test_only_a_simple_setup_is_accepted():
         simplify_solution(WALL.simple_setup().getSpaceInformation())
 
 
-def test_the_result_is_frozen():
-    result = simplify_solution(rrt_path(WALL, seed=3))
-    with pytest.raises(dataclasses.FrozenInstanceError):
-        result.method = "PTR"
+def test_the_result_is_the_methods_stats_record():
+    ss = rrt_path(WALL, seed=3)
+    result = simplify_solution(ss, method="PTR")
+    assert isinstance(result, ptr_ompl.Stats) and result.method == "PTR"
+    assert result.motion_checks == result.checks + result.input_checks > 0
+    assert result.length_after == pytest.approx(ss.getSolutionPath().length())
+    assert result.length_after < result.length_before

@@ -10,7 +10,7 @@ import math
 
 import numpy as np
 
-from ptr_ompl import homotopic_shortest_path
+from ptr_ompl.algorithms import homotopic_shortest_path
 from worlds import NONTRIVIAL_SHARE, blocked_world, polyline_length, sample, slab_world, worlds_with_paths
 
 COUNT = 100

@@ -17,8 +17,15 @@ from .ptr import PostTriangularRewiring
 from .interpolation import BidirectionalInterpolation, MidpointInterpolation, VertexPulling
 from .taut_string import HomotopicShortestPath
 from .dropin import TautDropIn
-from .solution import SimplifyResult, simplify_solution
+from .solution import simplify_solution
 
 __all__ = ["PathPostProcessor", "POST_PROCESSORS", "register_post_processor", "PostTriangularRewiring",
            "MidpointInterpolation", "BidirectionalInterpolation", "VertexPulling", "HomotopicShortestPath",
-           "TautDropIn", "SimplifyResult", "simplify_solution"]
+           "TautDropIn", "simplify_solution"]
+
+from ..algorithms import Stats as _Stats  # noqa: E402
+from ..deprecation import moved_names as _moved_names  # noqa: E402
+
+__getattr__ = _moved_names(__name__, {
+    "SimplifyResult": ("ptr_ompl.Stats (simplify_solution returns the post-processor's last_stats)", lambda: _Stats),
+})

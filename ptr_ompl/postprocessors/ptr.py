@@ -18,7 +18,7 @@ class PostTriangularRewiring(PathPostProcessor):
 
     For each waypoint, while the segment to the waypoint two ahead is free,
     the waypoint in between is deleted; whole passes repeat until one changes
-    nothing (the paper's Algorithms 1-2, :func:`ptr_ompl.post_triangular_rewiring`).
+    nothing (the paper's Algorithms 1-2, :func:`ptr_ompl.algorithms.post_triangular_rewiring`).
     It only deletes states, so the result is a subsequence of the input.
 
     Parameters

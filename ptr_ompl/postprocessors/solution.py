@@ -2,50 +2,21 @@
 
 from __future__ import annotations
 
-import time
 import warnings
-from dataclasses import dataclass
 
 from ompl import base as ob
 from ompl import geometric as og
 
 from ..adapters import polygon_validator_of
+from ..algorithms import Stats
 from ..algorithms.options import check_budgets
 from ..errors import ParameterError, PathError
 from .base import POST_PROCESSORS
 
-__all__ = ["SimplifyResult", "simplify_solution", "default_method"]
+__all__ = ["simplify_solution", "default_method"]
 
 POLYGON_METHOD = "VertexPulling"     # the README's pick on a PolygonMap setup: exact segment tests
 GENERIC_METHOD = "TautDropIn"        # on any other si: only si.isValid, OMPL's motion validator's states
-
-
-@dataclass(frozen=True)
-class SimplifyResult:
-    """What :func:`simplify_solution` did to a setup's solution path.
-
-    ``method`` is the post-processor's name in :data:`POST_PROCESSORS`,
-    ``seconds`` its wall time, ``length_before``/``length_after`` the path's
-    length (``path.length()``) before and after, ``changed`` whether the path
-    changed. ``validity_calls`` counts the ``si.isValid`` calls the method made
-    (TautDropIn's ``last_stats.validity_calls``: each checked state once, its cache
-    hits not counted); None for the other methods, which test motions through
-    ``si.checkMotion`` and whose validity calls happen inside OMPL's motion
-    validator, out of ptr_ompl's reach. ``motion_checks`` counts the motion
-    (segment) tests the method made, its input's validation included
-    (``last_stats.checks + last_stats.input_checks``; on a PolygonMap setup each
-    exact segment test counts one). ``stopped`` is ``"max_checks"`` or
-    ``"max_time"`` when a budget cut the run short, else ``""``.
-    """
-
-    method: str
-    seconds: float
-    length_before: float
-    length_after: float
-    changed: bool
-    validity_calls: int | None
-    motion_checks: int
-    stopped: str = ""
 
 
 def default_method(si: ob.SpaceInformation) -> str:
@@ -54,7 +25,7 @@ def default_method(si: ob.SpaceInformation) -> str:
 
 
 def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time: float | None = None,
-                      max_checks: int | None = None, max_calls: int | None = None) -> SimplifyResult:
+                      max_checks: int | None = None, max_calls: int | None = None) -> Stats:
     """Shorten ``ss``'s solution path in place with a ptr_ompl post-processor, as ``ss.simplifySolution()`` does with OMPL's.
 
     Parameters
@@ -82,9 +53,18 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
 
     Returns
     -------
-    SimplifyResult
-        The method's name, seconds, length before and after, and what it
-        counted.
+    Stats
+        The post-processor's ``last_stats`` (:class:`~ptr_ompl.algorithms.Stats`):
+        the method's name, seconds, length before and after, whether the path
+        changed, its motion checks (``motion_checks``: its input's validation
+        included; on a PolygonMap setup each exact segment test counts one),
+        the ``si.isValid`` calls ptr_ompl made itself (``validity_calls``: all of
+        TautDropIn's; for the methods that test motions through
+        ``si.checkMotion``, the calls inside OMPL's motion validator are out of
+        ptr_ompl's reach and not in it) and ``stopped`` (the budget that cut
+        the run short, else ``""``). Until 0.2 it was a ``SimplifyResult``
+        (now a deprecated alias of ``Stats``), whose ``validity_calls`` was None
+        for the methods other than TautDropIn.
 
     Raises
     ------
@@ -132,12 +112,12 @@ def simplify_solution(ss: og.SimpleSetup, *, method: str | None = None, max_time
     if not ss.haveSolutionPath():
         raise PathError("the setup has no solution path: call ss.solve() first (it found none, or was not run)")
     processor = cls(si, **budgets)  # type: ignore[arg-type]  # only the budgets, checked above
-    path = ss.getSolutionPath()         # the setup's own path: the post-processor changes it in place
-    before = path.length()
-    t0 = time.perf_counter()
-    changed = processor.rewire(path)
-    seconds = time.perf_counter() - t0
-    stats = processor.last_stats
-    return SimplifyResult(method=name, seconds=seconds, length_before=before, length_after=path.length(),
-                          changed=bool(changed), validity_calls=None if stats.extras is None else stats.validity_calls,
-                          motion_checks=stats.checks + stats.input_checks, stopped=stats.stopped)
+    processor.shorten(ss.getSolutionPath())     # the setup's own path, changed in place
+    return processor.last_stats
+
+
+from ..deprecation import moved_names as _moved_names  # noqa: E402
+
+__getattr__ = _moved_names(__name__, {
+    "SimplifyResult": ("ptr_ompl.Stats (simplify_solution returns the post-processor's last_stats)", lambda: Stats),
+})

@@ -12,7 +12,8 @@ import numpy as np
 import pytest
 from ompl import util as ou
 
-from ptr_ompl import ParameterError, PostTriangularRewiring, Stats, post_triangular_rewiring
+from ptr_ompl import ParameterError, PostTriangularRewiring, Stats
+from ptr_ompl.algorithms import post_triangular_rewiring
 from ptr_ompl.adapters import path_from_array, path_to_array
 from studies.reliability import SIMPLIFIERS, VALIDATORS, trap
 from studies.scaling import dense_path, scaling
