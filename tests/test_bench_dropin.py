@@ -6,9 +6,10 @@ import json
 import pytest
 
 from ptr_ompl import ParameterError, PolygonMap
+from ptr_ompl.adapters import PolygonValidityChecker
 from ptr_ompl.benchmark import run_benchmark
 from ptr_ompl.benchmark.report import format_tables
-from ptr_ompl.benchmark.setups import check_planner
+from ptr_ompl.benchmark.setups import check_planner, make_setup
 from ptr_ompl.benchmark.trials import budget_methods
 from ptr_ompl.cli import build_parser, main
 
@@ -63,6 +64,20 @@ def test_exact_mode_counts_validity_calls_and_keeps_todays_paths():
     run = result["maps"]["wall"]["runs"][0]
     assert result["config"]["checker"] == "exact" and run["RRT"]["validity_calls"] > 0
     assert run["methods"]["PTR"]["collides_10x"] is None and run["methods"]["PTR"]["valid_own"]
+
+
+def test_the_exact_checker_only_counts_around_ptr_omplss_polygon_checker():
+    # the post-processors' checking core can tell that the checker in force tests exactly what the map says
+    setup = make_setup(wall_world(), "exact")
+    polygon = setup.checker.test.__self__
+    assert isinstance(polygon, PolygonValidityChecker) and polygon.world is setup.world
+    state = setup.si.allocState()
+    answers = []
+    for x, y in ((100, 50), (30, 50), (120, 150), (100, 199)):      # in the wall, free, its corner, above it
+        state[0], state[1] = x, y
+        answers.append(setup.checker.isValid(state))
+        assert answers[-1] == setup.world.is_free((x, y))
+    assert answers == [False, True, True, True] and setup.checker.calls == 4
 
 
 @pytest.mark.parametrize("planner", ["RRTConnect", "PRM"])

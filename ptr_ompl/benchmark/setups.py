@@ -15,7 +15,10 @@
   ``resolution``.
 
 Every state-validity call is counted inside the checker, and the seconds spent inside the test
-(``time.perf_counter`` around it); motion checks are counted where a Python
+(``time.perf_counter`` around it): a :class:`~ptr_ompl.adapters.CountingValidityChecker`, which only
+counts, around the state test (with ``exact``, around ptr_ompl's own
+:class:`~ptr_ompl.adapters.PolygonValidityChecker`, so a post-processor can tell that the checker in
+force tests exactly what the map says); motion checks are counted where a Python
 validator makes them (``exact``, ``si``). OMPL's ``DiscreteMotionValidator`` keeps its counters out of
 Python's reach (OMPL-NOTES), so in ``discrete`` and robot runs the motion checks of the planner and of
 OMPL's simplifiers are ``None`` (ptr_ompl's post-processors count their own ``si.checkMotion`` calls).
@@ -33,6 +36,7 @@ from ompl import geometric as og
 from ..adapters.counting import CountingValidityChecker
 from ..adapters.setup import map_bounds
 from ..adapters.spaces import rows_valid, state_reader, state_writer, states_valid
+from ..adapters.validators import PolygonMotionValidator, PolygonValidityChecker
 from ..errors import ParameterError
 from ..robots import RobotScene, make_robot, robot_args
 
@@ -154,14 +158,16 @@ class BenchSetup:
         space = _space(world, scene)
         self.ss = og.SimpleSetup(space)
         si = self.ss.getSpaceInformation()
-        self.checker = CountingValidityChecker(si, _state_test(world, scene, checker))
-        self.ss.setStateValidityChecker(self.checker)
         self.validator = None
         if checker == "exact":
-            from ..adapters import PolygonMotionValidator
-
+            # ptr_ompl's own checkers behind the counter, which only counts: the post-processors can tell
+            # that the checkers in force test exactly what the map says, and take the polygon fast path
+            self.checker = CountingValidityChecker(si, PolygonValidityChecker(si, world).isValid)
             self.validator = PolygonMotionValidator(si, world)
-        elif checker == "si":
+        else:
+            self.checker = CountingValidityChecker(si, _state_test(world, scene, checker))
+        self.ss.setStateValidityChecker(self.checker)
+        if checker == "si":
             self.validator = ExactMotionValidator(si, world)
         if self.validator is not None:
             si.setMotionValidator(self.validator)
