@@ -8,9 +8,10 @@ import pytest
 from ptr_ompl import ParameterError, PolygonMap
 from ptr_ompl.adapters import PolygonValidityChecker
 from ptr_ompl.benchmark import run_benchmark
+from ptr_ompl.benchmark.methods import budget_methods
+from ptr_ompl.benchmark.records import PathRecord
 from ptr_ompl.benchmark.report import format_tables
 from ptr_ompl.benchmark.setups import check_planner, make_setup
-from ptr_ompl.benchmark.trials import budget_methods
 from ptr_ompl.cli import build_parser, main
 
 NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x")
@@ -38,23 +39,23 @@ def test_si_and_discrete_runs_record_the_new_fields(checker):
     assert result["config"]["checker"] == checker
     assert result["config"]["resolution"] == (0.01 if checker == "discrete" else None)
     run = result["maps"]["wall"]["runs"][0]
-    assert run["solved"]
+    assert run.solved
     for name in METHODS:
-        record = run["methods"][name]
-        assert set(NEW_FIELDS) <= set(record), (name, record)
-        assert record["valid_own"] and record["length"] <= run["RRT"]["length"] + 1e-9
+        record = run.methods[name]
+        assert isinstance(record, PathRecord), (name, record)
+        assert record.valid_own and record.length <= run.raw.length + 1e-9
         if name != "reduceVertices":
-            assert record["motion_checks"] > 0                  # ptr_ompl's post-processors count their own
-        assert (record["collides_10x"] is None) == (checker == "si")
-    assert run["methods"]["PTR"]["validity_calls"] > 0          # input validation calls si.isValid per state
-    assert run["RRT"]["validity_calls"] > 0
+            assert record.motion_checks > 0                  # ptr_ompl's post-processors count their own
+        assert (record.collides_10x is None) == (checker == "si")
+    assert run.methods["PTR"].validity_calls > 0          # input validation calls si.isValid per state
+    assert run.raw.validity_calls > 0
     if checker == "discrete":
-        assert run["methods"]["reduceVertices"]["motion_checks"] is None       # OMPL's validator keeps its count
-        assert run["RRT"]["motion_checks"] is None
+        assert run.methods["reduceVertices"].motion_checks is None       # OMPL's validator keeps its count
+        assert run.raw.motion_checks is None
     else:
-        assert run["methods"]["reduceVertices"]["motion_checks"] > 0
-        assert all(run["methods"][m]["valid_exact"] for m in METHODS)
-    assert "needs a polygon map" in run["methods"]["HomotopicShortestPath"]["skipped"]
+        assert run.methods["reduceVertices"].motion_checks > 0
+        assert all(run.methods[m].valid_exact for m in METHODS)
+    assert "needs a polygon map" in run.methods["HomotopicShortestPath"].skipped
     text = format_tables(result)
     assert "not run: HomotopicShortestPath needs a polygon map" in text
 
@@ -62,8 +63,8 @@ def test_si_and_discrete_runs_record_the_new_fields(checker):
 def test_exact_mode_counts_validity_calls_and_keeps_todays_paths():
     result = run_benchmark([wall_world()], trials=1, seed=2, methods=("PTR",), keep_paths=True)
     run = result["maps"]["wall"]["runs"][0]
-    assert result["config"]["checker"] == "exact" and run["RRT"]["validity_calls"] > 0
-    assert run["methods"]["PTR"]["collides_10x"] is None and run["methods"]["PTR"]["valid_own"]
+    assert result["config"]["checker"] == "exact" and run.raw.validity_calls > 0
+    assert run.methods["PTR"].collides_10x is None and run.methods["PTR"].valid_own
 
 
 def test_the_exact_checker_only_counts_around_ptr_omplss_polygon_checker():
@@ -110,13 +111,13 @@ def test_robot_runs_in_se2_and_keeps_start_and_goal():
     assert result["config"]["robot"] == "box 6 2" and result["config"]["checker"] == "discrete"
     assert result["config"]["state_space"] == "SE2StateSpace (a 6 x 2 px box)"
     run = result["maps"]["wall"]["runs"][0]
-    assert run["solved"]
+    assert run.solved
     for name in ("PTR", "VertexPulling"):
-        record = run["methods"][name]
-        assert "error" not in record, record
-        assert record["valid_own"] and record["validity_calls"] > 0 and record["motion_checks"] > 0
-        assert run["paths"][name][0] == pytest.approx([20, 20]) and run["paths"][name][-1] == pytest.approx([180, 20])
-        assert record["length"] <= run["RRT"]["length"] + 1e-9
+        record = run.methods[name]
+        assert isinstance(record, PathRecord), record
+        assert record.valid_own and record.validity_calls > 0 and record.motion_checks > 0
+        assert run.paths[name][0] == pytest.approx([20, 20]) and run.paths[name][-1] == pytest.approx([180, 20])
+        assert record.length <= run.raw.length + 1e-9
 
 
 def test_json_and_csv_carry_the_new_columns(tmp_path, capsys):
@@ -152,21 +153,21 @@ def test_budget_sweep_runs_methods_that_take_max_checks():
     assert sweep["none"]["length_mean"] == pytest.approx(entry["methods"]["PTR"]["length_mean"])
     assert sweep["1"]["length_mean"] >= sweep["none"]["length_mean"]
     assert sweep["1"]["valid_exact_fraction"] == 1.0
-    runs = [r for r in entry["runs"] if r["solved"]]
+    runs = [r for r in entry["runs"] if r.solved]
     for run in runs:
-        record = run["budget"]["PTR"]["1"]
-        assert record["motion_checks"] == 1 + record["input_checks"] and record["budget_stopped"]
+        record = run.budget["PTR"]["1"]
+        assert record.motion_checks == 1 + record.input_checks and record.budget_stopped
 
 
 def test_raster_runs_check_one_pixel_per_state_on_image_maps_and_report_exact_validity():
     result = run_benchmark(["floorplan"], trials=1, seed=0, methods=("PTR", "TautDropIn"), checker="raster", jobs=2)
     assert result["config"]["checker"] == "raster" and result["config"]["resolution"] == 0.01
     run = result["maps"]["floorplan"]["runs"][0]
-    assert run["solved"]
+    assert run.solved
     for name in ("PTR", "TautDropIn"):
-        record = run["methods"][name]
-        assert record["valid_own"] and record["validity_calls"] > 0
-        assert isinstance(record["valid_exact"], bool) and isinstance(record["collides_10x"], bool)
+        record = run.methods[name]
+        assert record.valid_own and record.validity_calls > 0
+        assert isinstance(record.valid_exact, bool) and isinstance(record.collides_10x, bool)
     # the pixel lookup is a different checker from the exact one: it counts pixels, not geometry
     from ptr_ompl import load_map
 

@@ -13,8 +13,9 @@ import numpy as np
 import pytest
 
 from ptr_ompl import ParameterError, PolygonMap, load_map
+from ptr_ompl.benchmark.methods import OMPL_METHODS, available_methods, check_methods, method_seed
+from ptr_ompl.benchmark.records import PathRecord, TrialRecord
 from ptr_ompl.benchmark.report import format_tables, map_targets, summarize_map
-from ptr_ompl.benchmark.trials import OMPL_METHODS, available_methods, check_methods, method_seed
 from ptr_ompl.benchmark import run_benchmark, write_json
 from ptr_ompl.cli import main
 
@@ -40,9 +41,10 @@ def boxed_world():
 def geometry(run):
     """Everything of a trial that must not depend on who ran it (no times: neither the method's nor the checker's)."""
     clocks = ("time_ms", "checker_ms")
-    methods = {name: {k: v for k, v in record.items() if k not in clocks} for name, record in run["methods"].items()}
-    rrt = {k: v for k, v in run["RRT"].items() if k not in clocks}
-    return run["paths"], run["raw_path_sha1"], rrt, methods, run["homotopic_length"]
+    data = run.to_dict()
+    methods = {name: {k: v for k, v in record.items() if k not in clocks} for name, record in data["methods"].items()}
+    raw = {k: v for k, v in data["raw"].items() if k not in clocks}
+    return run.paths, run.raw_path_sha1, raw, methods, run.homotopic_length
 
 
 @pytest.fixture(scope="module")
@@ -64,7 +66,7 @@ def test_result_has_the_documented_shape(serial, tmp_path):
         assert summary["valid_fraction"] == 1.0
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6
     for name in FAST_METHODS:     # each method's time over RRT's in the same trial, median over the trials
-        ratios = [run["methods"][name]["time_ms"] / run["RRT"]["time_ms"] for run in entry["runs"]]
+        ratios = [run["methods"][name]["time_ms"] / run["raw"]["time_ms"] for run in entry["runs"]]
         assert entry["methods"][name]["time_ratio_median"] == pytest.approx(float(np.median(ratios)), rel=1e-12)
     assert "paths" not in json.dumps(data)                              # waypoints stay out of the JSON
     assert data["config"]["seed"] == 5 and data["config"]["trials"] == 3
@@ -72,12 +74,12 @@ def test_result_has_the_documented_shape(serial, tmp_path):
 
 def test_post_processors_never_lengthen_the_raw_path(serial):
     for run in serial["maps"]["wall"]["runs"]:
-        for name, record in run["methods"].items():
-            assert "error" not in record, record
-            assert record["length"] <= run["RRT"]["length"] + 1e-9, name
-            assert record["valid"]
-        assert run["paths"]["PTR"][0] == run["paths"]["RRT"][0]
-        assert run["paths"]["PTR"][-1] == run["paths"]["RRT"][-1]
+        for name, record in run.methods.items():
+            assert isinstance(record, PathRecord), record
+            assert record.length <= run.raw.length + 1e-9, name
+            assert record.valid_exact
+        assert run.paths["PTR"][0] == run.paths["raw"][0]
+        assert run.paths["PTR"][-1] == run.paths["raw"][-1]
 
 
 def test_trials_do_not_depend_on_what_ran_before(serial):
@@ -86,10 +88,10 @@ def test_trials_do_not_depend_on_what_ran_before(serial):
     alone = run_benchmark([wall_world()], trials=1, seed=7, methods=("simplifyMax", "reduceVertices"),
                           keep_paths=True)["maps"]["wall"]["runs"][0]
     third = serial["maps"]["wall"]["runs"][2]
-    assert alone["paths"]["RRT"] == third["paths"]["RRT"]
-    assert alone["paths"]["reduceVertices"] == third["paths"]["reduceVertices"]
-    assert alone["paths"]["simplifyMax"] == third["paths"]["simplifyMax"]
-    assert len({tuple(map(tuple, r["paths"]["RRT"])) for r in serial["maps"]["wall"]["runs"]}) == 3
+    assert alone.paths["raw"] == third.paths["raw"]
+    assert alone.paths["reduceVertices"] == third.paths["reduceVertices"]
+    assert alone.paths["simplifyMax"] == third.paths["simplifyMax"]
+    assert len({tuple(map(tuple, r.paths["raw"])) for r in serial["maps"]["wall"]["runs"]}) == 3
 
 
 def test_process_pool_gives_the_same_paths_as_serial(serial):
@@ -118,7 +120,7 @@ def test_an_approximate_solution_is_a_failure_and_never_averaged():
     result = run_benchmark([boxed_world(), wall_world()], trials=2, methods=("PTR",), time_limit=0.05)
     boxed = result["maps"]["boxed"]
     assert boxed["failures"] == 2 and boxed["failed_trials"] == [0, 1]
-    assert all(r["approximate"] and not r["solved"] for r in boxed["runs"])
+    assert all(r.approximate and not r.solved for r in boxed["runs"])
     assert boxed["methods"]["PTR"]["trials"] == 0 and math.isnan(boxed["methods"]["RRT"]["length_mean"])
     assert result["maps"]["wall"]["failures"] == 0
     text = format_tables(result)
@@ -126,17 +128,22 @@ def test_an_approximate_solution_is_a_failure_and_never_averaged():
 
 
 def _record(length, time_ms, states, checks, **extra):
-    return dict(length=length, time_ms=time_ms, states=states, checks=checks, valid=True, **extra)
+    return PathRecord(length=length, time_ms=time_ms, checker_ms=0.0, states=states, motion_checks=checks,
+                      validity_calls=0, valid_exact=True, valid_own=True, collides_10x=None, **extra)
+
+
+def _trial(k, solved, homotopic, raw, methods):
+    return TrialRecord(trial=k, seed=k, status=6 if solved else 4, solved=solved, approximate=False, graph_states=0,
+                       raw=raw, raw_path_sha1=None, homotopic_length=homotopic, methods=methods)
 
 
 def test_summaries_and_targets_from_hand_made_trials():
     runs = [
-        {"trial": 0, "seed": 0, "solved": True, "homotopic_length": 80.0, "RRT": _record(100.0, 10.0, 11, 50),
-         "methods": {"PTR": _record(90.0, 0.2, 3, 15, input_checks=10), "other": _record(70.0, 1.5, 2, 4)}},
-        {"trial": 1, "seed": 1, "solved": True, "homotopic_length": 100.0, "RRT": _record(120.0, 20.0, 21, 80),
-         "methods": {"PTR": _record(100.0, 2.0, 4, 50, input_checks=20), "other": _record(110.0, 1.5, 2, 4)}},
-        {"trial": 2, "seed": 2, "solved": False, "homotopic_length": math.nan,
-         "RRT": _record(math.nan, 50.0, 0, 300), "methods": {}},
+        _trial(0, True, 80.0, _record(100.0, 10.0, 11, 50),
+               {"PTR": _record(90.0, 0.2, 3, 15, input_checks=10), "other": _record(70.0, 1.5, 2, 4)}),
+        _trial(1, True, 100.0, _record(120.0, 20.0, 21, 80),
+               {"PTR": _record(100.0, 2.0, 4, 50, input_checks=20), "other": _record(110.0, 1.5, 2, 4)}),
+        _trial(2, False, math.nan, _record(math.nan, 50.0, 0, 300), {}),
     ]
     entry = summarize_map(runs, ("PTR", "other"), optimal_length=50.0)
     rrt, ptr, other = (entry["methods"][k] for k in ("RRT", "PTR", "other"))
@@ -164,12 +171,8 @@ def test_summaries_and_targets_from_hand_made_trials():
 def test_taut_columns_skip_trials_whose_raw_path_has_no_taut_string():
     # With --checker discrete a raw path may collide exactly: its taut string is NaN, and it must not
     # turn the whole column into NaN (it did) nor count as 'not below' in the <taut share.
-    runs = [
-        {"trial": 0, "seed": 0, "solved": True, "homotopic_length": 80.0, "RRT": _record(100.0, 10.0, 11, 50),
-         "methods": {"other": _record(70.0, 1.5, 2, 4)}},
-        {"trial": 1, "seed": 1, "solved": True, "homotopic_length": math.nan, "RRT": _record(120.0, 20.0, 21, 80),
-         "methods": {"other": _record(110.0, 1.5, 2, 4)}},
-    ]
+    runs = [_trial(0, True, 80.0, _record(100.0, 10.0, 11, 50), {"other": _record(70.0, 1.5, 2, 4)}),
+            _trial(1, True, math.nan, _record(120.0, 20.0, 21, 80), {"other": _record(110.0, 1.5, 2, 4)})]
     entry = summarize_map(runs, ("other",), optimal_length=50.0)
     other = entry["methods"]["other"]
     assert other["homotopic_gap_pct_mean"] == pytest.approx(100 * (70 / 80 - 1))
@@ -194,7 +197,7 @@ def test_methods_are_checked_and_seeded_independently():
     # methods and between trials
     seeds = {(t, name): method_seed(t, name) for t in (3, 4) for name in ("PTR", "reduceVertices")}
     assert len(set(seeds.values())) == len(seeds)
-    code = "from ptr_ompl.benchmark.trials import method_seed; print(method_seed(3, 'PTR'), method_seed(4, 'PTR'))"
+    code = "from ptr_ompl.benchmark.methods import method_seed; print(method_seed(3, 'PTR'), method_seed(4, 'PTR'))"
     other = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True,
                            env={**os.environ, "PYTHONHASHSEED": "12345"})
     assert other.stdout.split() == [str(seeds[3, "PTR"]), str(seeds[4, "PTR"])]
@@ -247,7 +250,7 @@ def test_cli_writes_every_output_and_ompl_parses_the_log(tmp_path, capsys):
             pytest.approx(result["maps"]["wall"]["optimal_length"])
     runs = result["maps"]["wall"]["runs"]
     assert [row[0] for row in stored] == pytest.approx([r["methods"]["PTR"]["length"] for r in runs])
-    assert [row[1] for row in stored] == pytest.approx([r["RRT"]["time_ms"] / 1000 for r in runs])
+    assert [row[1] for row in stored] == pytest.approx([r["raw"]["time_ms"] / 1000 for r in runs])
     assert all(row[2] == 1 for row in stored)
 
     for name in ("wall_paths.png", "wall_scatter.png", "map3_paths.png", "map3_scatter.png"):

@@ -11,13 +11,12 @@ from ptr_ompl.adapters.spaces import state_writer
 from ptr_ompl.benchmark import run_benchmark
 from ptr_ompl.benchmark.figures import write_figures
 from ptr_ompl.benchmark.markdown import format_markdown
+from ptr_ompl.benchmark.methods import OMPL_METHODS
 from ptr_ompl.benchmark.ompl_log import format_ompl_log
+from ptr_ompl.benchmark.records import PathRecord
 from ptr_ompl.benchmark.report import write_csv
-from ptr_ompl.benchmark.trials import OMPL_METHODS
 from ptr_ompl.cli import main
 from ptr_ompl.robots import ROBOT_KINDS, RobotScene, make_robot, registry
-
-RECORD_FIELDS = ("checker_ms", "cache_hits", "time_ms", "validity_calls", "valid_own", "valid_exact", "collides_10x")
 
 
 @pytest.fixture(scope="module")
@@ -95,22 +94,21 @@ def test_car_runs_end_to_end_on_map1(model):
     assert config["robot"] == f"car {model} 20" and config["checker"] == "discrete"
     assert config["state_space"].startswith({"dubins": "DubinsStateSpace", "reeds": "ReedsSheppStateSpace"}[model])
     run = result["maps"]["map1"]["runs"][0]
-    assert run["solved"]
-    assert set(RECORD_FIELDS) <= set(run["RRT"]) and run["RRT"]["cache_hits"] is None
-    assert 0 < run["RRT"]["checker_ms"] < run["RRT"]["time_ms"]
+    assert run.solved
+    assert run.raw.cache_hits is None and run.raw.input_checks is None
+    assert 0 < run.raw.checker_ms < run.raw.time_ms
     for name in methods:
-        record = run["methods"][name]
-        assert "error" not in record, record
-        assert set(RECORD_FIELDS) <= set(record)
-        assert record["valid_own"] and record["length"] <= run["RRT"]["length"] + 1e-9
-        assert 0 <= record["checker_ms"] <= record["time_ms"]
-        assert run["paths"][name][0] == pytest.approx(list(load_map("map1").start))
-    assert isinstance(run["methods"]["TautDropIn"]["cache_hits"], int)
-    assert run["methods"]["PTR"]["cache_hits"] is None and run["methods"]["perturbPath"]["cache_hits"] is None
+        record = run.methods[name]
+        assert isinstance(record, PathRecord), record
+        assert record.valid_own and record.length <= run.raw.length + 1e-9
+        assert 0 <= record.checker_ms <= record.time_ms
+        assert run.paths[name][0] == pytest.approx(list(load_map("map1").start))
+    assert isinstance(run.methods["TautDropIn"].cache_hits, int)
+    assert run.methods["PTR"].cache_hits is None and run.methods["perturbPath"].cache_hits is None
     summary = result["maps"]["map1"]["methods"]["PTR"]
-    record = run["methods"]["PTR"]
+    record = run.methods["PTR"]
     assert summary["own_us_per_call_median"] == pytest.approx(
-        1000 * (record["time_ms"] - record["checker_ms"]) / record["validity_calls"])
+        1000 * (record.time_ms - record.checker_ms) / record.validity_calls)
     page = format_markdown(result, command="ptr-ompl bench ...")
     assert page.startswith(f"# Benchmark results: robot car {model} 20")
     assert "own time per validity call" in page and "cache hits" in page
@@ -146,8 +144,8 @@ def test_a_scene_without_a_map_runs_and_its_page_says_what_does_not_apply(monkey
     assert entry["failures"] == 0 and entry["map"] is None and entry["units"] == "m"
     assert math.isnan(entry["optimal_length"]) and entry["taut_trials"] == 0
     for run in entry["runs"]:
-        for record in run["methods"].values():
-            assert "error" not in record and record["valid_exact"] and record["valid_own"]
+        for record in run.methods.values():
+            assert isinstance(record, PathRecord) and record.valid_exact and record.valid_own
     assert result["config"]["rope_delta_px"] == {"disc": None}
     page = format_markdown(result, command="ptr-ompl bench --robot disc")
     assert "--maps (robot disc brings its own world; --maps map1 was ignored)" in page

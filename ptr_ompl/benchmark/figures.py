@@ -21,9 +21,9 @@ _FAINT_STYLE = {"color": "#d62728", "linewidth": 0.8, "alpha": 0.35}
 
 
 def _figure_trial(entry):
-    """The first solved trial with its waypoints kept, or None."""
+    """The first solved trial (a TrialRecord) with its waypoints kept, or None."""
     for run in entry.get("runs", []):
-        if run["solved"] and run.get("paths"):
+        if run.solved and run.paths:
             return run
     return None
 
@@ -31,7 +31,8 @@ def _figure_trial(entry):
 def save_paths_figure(world, run, filename, *, name, units=None):
     """Two panels like the paper's figures: (a) RRT's raw path, (b) PTR's path over it.
 
-    ``units`` names the unit of the lengths in the legend (default: the map's); a robot's path is drawn by
+    ``run`` is a :class:`~ptr_ompl.benchmark.records.TrialRecord` with its ``paths`` kept. ``units``
+    names the unit of the lengths in the legend (default: the map's); a robot's path is drawn by
     its scene's points (a car's centre, an arm's tip) while its length is in its own space (rad for an arm).
     """
     units = world.units if units is None else units
@@ -39,21 +40,21 @@ def save_paths_figure(world, run, filename, *, name, units=None):
 
     from ..plotting import plot_map, plot_path
 
-    paths = run["paths"]
+    paths = run.paths
     figure = Figure(figsize=(2 * _PANEL_SIZE[0], _PANEL_SIZE[1]))
     left, right = figure.subplots(1, 2)
-    rrt_length = run["RRT"]["length"]
     plot_map(world, left)
-    plot_path(paths["RRT"], left, label=f"RRT {rrt_length:.4g} {units}", **_RAW_STYLE)
-    left.set_title(f"(a) RRT, trial {run['trial']}")
+    plot_path(paths["raw"], left, label=f"RRT {run.raw.length:.4g} {units}", **_RAW_STYLE)
+    left.set_title(f"(a) RRT, trial {run.trial}")
     plot_map(world, right)
-    plot_path(paths["RRT"], right, label="RRT", **_FAINT_STYLE)
-    if paths.get("PTR") is not None:
-        plot_path(paths["PTR"], right, label=f"PTR {run['methods']['PTR']['length']:.4g} {units}", **_PTR_STYLE)
+    plot_path(paths["raw"], right, label="RRT", **_FAINT_STYLE)
+    ptr = run.path_record("PTR")
+    if ptr is not None and paths.get("PTR") is not None:
+        plot_path(paths["PTR"], right, label=f"PTR {ptr.length:.4g} {units}", **_PTR_STYLE)
     right.set_title("(b) RRT + PTR")
     for ax in (left, right):
         ax.legend(loc="best", fontsize=8, framealpha=0.9)
-    figure.suptitle(f"{name}: seed {run['seed']}")
+    figure.suptitle(f"{name}: seed {run.seed}")
     figure.tight_layout()
     figure.savefig(filename, dpi=_DPI)
     return Path(filename)

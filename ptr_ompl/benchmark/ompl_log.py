@@ -6,7 +6,9 @@ A log holds one experiment, so each map gets its own file. Each "planner" is
 the planner followed by one post-processor (``geometric_RRT+PTR``, ...; plain
 ``geometric_RRT`` is the raw path; ``--planner`` changes the first part), with OMPL's property names: ``time`` is
 RRT's planning time, ``simplification time`` the post-processor's own time,
-``simplified solution length`` its result; a motion check count the run cannot reach (OMPL's
+``simplified solution length`` its result, ``correct solution`` and ``simplified correct solution``
+the exact check (:class:`~ptr_ompl.benchmark.records.PathRecord`'s ``valid_exact``; the other
+properties are its fields under OMPL-style names); a motion check count the run cannot reach (OMPL's
 discrete validator) is left empty. Build the database with::
 
     ompl_benchmark_statistics bench.map1.log bench.map2.log -d bench.db
@@ -19,11 +21,10 @@ import platform
 import socket
 from pathlib import Path
 
+from .records import PLANNER_STATUS_NAMES
+
 __all__ = ["log_paths", "write_ompl_logs", "format_ompl_log"]
 
-# OMPL's ompl::base::PlannerStatus values, in order (the "status" enum of a log).
-_STATUS_NAMES = ("Unknown status", "Invalid start", "Invalid goal", "Unrecognized goal type", "Timeout",
-                 "Approximate solution", "Exact solution", "Crash", "Abort", "Infeasible")
 _MEMORY_LIMIT_MB = 0.0       # not enforced by this benchmark
 
 _RUN_PROPERTIES = (
@@ -72,23 +73,25 @@ def _value(value, kind):
     return repr(value) if value == value else "nan"
 
 
-def _run_row(run, record):
-    rrt = run["RRT"]
-    has_path = rrt["states"] > 0
+def _run_row(run, method):
+    """One run's line: the planner's properties, and ``method``'s (None: the planner's own line)."""
+    raw = run.raw
+    has_path = raw.states > 0
     values = [
-        rrt["time_ms"] / 1000.0, run["solved"] or run["approximate"], run["approximate"], run["status"],
-        rrt["length"] if has_path else None, rrt["states"] - 1 if has_path else None,
-        rrt["valid"] if has_path else None, run["graph_states"], rrt["checks"], rrt.get("validity_calls"),
-        run["homotopic_length"] if run["solved"] else None, run["seed"],
+        raw.time_ms / 1000.0, run.solved or run.approximate, run.approximate, run.status,
+        raw.length if has_path else None, raw.states - 1 if has_path else None,
+        raw.valid_exact if has_path else None, run.graph_states, raw.motion_checks, raw.validity_calls,
+        run.homotopic_length if run.solved else None, run.seed,
     ]
     kinds = [kind for _, kind in _RUN_PROPERTIES]
-    if record is not None:
-        ok = run["solved"] and "length" in record
-        values += [record["time_ms"] / 1000.0 if ok else None, record["length"] if ok else None,
-                   record["states"] - 1 if ok else None, record["valid"] if ok else None,
-                   record["checks"] if ok else None, record.get("validity_calls") if ok else None,
-                   record.get("valid_own") if ok else None, record.get("valid_exact") if ok else None,
-                   record.get("collides_10x") if ok else None]
+    if method is not None:
+        record = run.path_record(method)     # None: not solved, or the method raised or was skipped
+        if record is None:
+            values += [None] * len(_SIMPLIFIED_PROPERTIES)
+        else:
+            values += [record.time_ms / 1000.0, record.length, record.states - 1, record.valid_exact,
+                       record.motion_checks, record.validity_calls, record.valid_own, record.valid_exact,
+                       record.collides_10x]
         kinds += [kind for _, kind in _SIMPLIFIED_PROPERTIES]
     return "".join(f"{_value(v, k)}; " for v, k in zip(values, kinds))
 
@@ -148,7 +151,7 @@ def format_ompl_log(name, entry, config, *, started=None):
         f"{len(runs)} runs per planner",
         f"{config['wall_time_s']!r} seconds spent to collect the data",
         "1 enum type",
-        "status|" + "|".join(_STATUS_NAMES),
+        "status|" + "|".join(PLANNER_STATUS_NAMES),
         f"{1 + len(methods)} planners",
     ]
     for method in [None, *methods]:
@@ -161,9 +164,7 @@ def format_ompl_log(name, entry, config, *, started=None):
         lines.append(f"{len(properties)} properties for each run")
         lines += [f"{prop} {kind}" for prop, kind in properties]
         lines.append(f"{len(runs)} runs")
-        for run in runs:
-            record = None if method is None else run["methods"].get(method, {})
-            lines.append(_run_row(run, record))
+        lines += [_run_row(run, method) for run in runs]
         lines.append(".")
     return "\n".join(lines) + "\n"
 

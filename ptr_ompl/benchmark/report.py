@@ -1,15 +1,19 @@
 """Benchmark results: per-method summaries, the paper's table, the extended table, targets, CSV.
 
-Everything here works on the JSON-shaped result of
-:func:`ptr_ompl.benchmark.run_benchmark`; nothing runs OMPL.
+Everything here works on the result of :func:`ptr_ompl.benchmark.run_benchmark`: the
+summaries from the trials' :class:`~ptr_ompl.benchmark.records.TrialRecord`, the tables
+from the summaries; nothing runs OMPL.
 """
 
 from __future__ import annotations
 
 import csv
 import math
+from dataclasses import fields
 
 import numpy as np
+
+from .records import MethodError, MethodSkipped, PathRecord
 
 __all__ = [
     "PAPER_TABLES",
@@ -42,13 +46,13 @@ TARGET_LENGTH_SHARE = 0.95           # PTR's mean length / RRT's mean length
 # A length this close to the taut string (relative) counts as reaching it.
 _HOMOTOPIC_TOLERANCE = 1e-9
 
-_CSV_FIELDS = ("map", "trial", "seed", "method", "solved", "length", "time_ms", "states", "checks",
-               "valid", "time_ratio", "length_pct_rrt", "length_pct_optimal", "homotopic_gap_pct", "error",
-               "motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "skipped",
-               "checker_ms", "cache_hits")
-
-
-_NEW_FIELDS = ("motion_checks", "validity_calls", "valid_own", "valid_exact", "collides_10x", "checker_ms", "cache_hits")
+# A CSV row: the trial and the method, every field of its PathRecord (records.py), then ratios to the
+# trial's raw path, the map's optimum and the raw path's taut string.
+_RECORD_FIELDS = tuple(f.name for f in fields(PathRecord))
+_CSV_FIELDS = ("map", "trial", "seed", "method", "solved", "error", "skipped", *_RECORD_FIELDS,
+               "time_ratio", "length_pct_rrt", "length_pct_optimal", "homotopic_gap_pct")
+# what planning cost, the planner's row of a trial it did not solve (it has no path to measure)
+_PLANNING_FIELDS = ("time_ms", "checker_ms", "motion_checks", "validity_calls")
 
 
 def _mean(values):
@@ -65,8 +69,8 @@ def _std(values):
 
 
 def _numbers(records, ok, key):
-    """``records[k][key]`` for k in ``ok`` as floats; None (not counted) and a missing key become NaN."""
-    values = [records[k].get(key) for k in ok]
+    """``records[k].key`` for k in ``ok`` as floats; None (not counted) becomes NaN."""
+    values = [getattr(records[k], key) for k in ok]
     return np.array([math.nan if v is None else float(v) for v in values], dtype=float)
 
 
@@ -89,17 +93,23 @@ def _own_us_per_call(records, ok):
 
 def _flag_mean(records, ok, key):
     """The share of True among the records that have ``key`` set (NaN when none has)."""
-    values = [records[k][key] for k in ok if records[k].get(key) is not None]
+    values = [getattr(records[k], key) for k in ok if getattr(records[k], key) is not None]
     return _mean(np.array(values, dtype=float))
 
 
+def _with_path(records):
+    """The indices of the records that are a PathRecord (the method made a path)."""
+    return [k for k, r in enumerate(records) if isinstance(r, PathRecord)]
+
+
 def _summary(records, rrt_records, raw_states, homotopic, optimal):
-    """Statistics of one method over the trials where it produced a path."""
-    ok = [k for k, r in enumerate(records) if r is not None and "error" not in r and "skipped" not in r]
-    length = np.array([records[k]["length"] for k in ok], dtype=float)
-    time_ms = np.array([records[k]["time_ms"] for k in ok], dtype=float)
-    rrt_time = np.array([rrt_records[k]["time_ms"] for k in ok], dtype=float)
-    checks = _numbers(records, ok, "checks")
+    """Statistics of one method over the trials where it produced a path (``records``: its outcome per solved
+    trial, None where it did not run)."""
+    ok = _with_path(records)
+    length = _numbers(records, ok, "length")
+    time_ms = _numbers(records, ok, "time_ms")
+    rrt_time = _numbers(rrt_records, ok, "time_ms")
+    checks = _numbers(records, ok, "motion_checks")
     waypoints = np.array([raw_states[k] for k in ok], dtype=float)
     taut = np.array([homotopic[k] for k in ok], dtype=float)
     # The taut string is defined only for a raw path valid under the exact check (with --checker
@@ -110,7 +120,7 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         gap = 100.0 * (length[has_taut] / taut[has_taut] - 1.0)
     summary = {
         "trials": len(ok),
-        "errors": sum(1 for r in records if r is not None and "error" in r),
+        "errors": sum(1 for r in records if isinstance(r, MethodError)),
         "length_mean": _mean(length),
         "length_std": _std(length),
         "length_median": _median(length),
@@ -118,17 +128,17 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "time_ms_median": _median(time_ms),
         "time_ms_mean": _mean(time_ms),
         "time_ratio_median": _median(ratio),
-        "states_mean": _mean(np.array([records[k]["states"] for k in ok], dtype=float)),
-        "checks_mean": _mean(checks),
+        "states_mean": _mean(_numbers(records, ok, "states")),
         "checks_per_waypoint_mean": _mean(checks / waypoints),
-        "valid_fraction": _mean(np.array([records[k]["valid"] for k in ok], dtype=float)),
+        "checks_mean": _mean(checks),
+        "valid_fraction": _mean(_numbers(records, ok, "valid_exact")),
         "motion_checks_mean": _mean(checks),
         "validity_calls_mean": _mean(_numbers(records, ok, "validity_calls")),
         "validity_calls_median": _median(_numbers(records, ok, "validity_calls")),
         "valid_own_fraction": _flag_mean(records, ok, "valid_own"),
         "valid_exact_fraction": _flag_mean(records, ok, "valid_exact"),
         "collides_10x_fraction": _flag_mean(records, ok, "collides_10x"),
-        "skipped": sum(1 for r in records if r is not None and "skipped" in r),
+        "skipped": sum(1 for r in records if isinstance(r, MethodSkipped)),
         "homotopic_gap_pct_mean": _mean(gap),
         "below_homotopic_fraction": _mean((length[has_taut] < taut[has_taut] * (1.0 - _HOMOTOPIC_TOLERANCE))
                                           .astype(float)),
@@ -137,15 +147,15 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "own_us_per_call_median": _median(_own_us_per_call(records, ok)),
         "cache_hits_mean": _finite_mean(_numbers(records, ok, "cache_hits")),
     }
-    inputs = [records[k]["input_checks"] for k in ok if "input_checks" in records[k]]
+    inputs = [records[k].input_checks for k in ok if records[k].input_checks is not None]
     if inputs:
         summary["input_checks_mean"] = _mean(np.array(inputs, dtype=float))
         summary["checks_per_waypoint_without_input_mean"] = _mean(
             (checks - np.array(inputs, dtype=float)) / waypoints)
-    errors = [r["error"] for r in records if r is not None and "error" in r]
+    errors = [r.error for r in records if isinstance(r, MethodError)]
     if errors:
         summary["first_error"] = errors[0]
-    skips = [r["skipped"] for r in records if r is not None and "skipped" in r]
+    skips = [r.skipped for r in records if isinstance(r, MethodSkipped)]
     if skips:
         summary["skip_reason"] = skips[0]
     return summary
@@ -157,14 +167,14 @@ def summarize_budget(runs):
     (``stopped_fraction``: the share of runs the budget cut short)."""
     table = {}
     for run in runs:
-        for method, sweep in (run.get("budget") or {}).items():
+        for method, sweep in run.budget.items():
             for budget, record in sweep.items():
                 table.setdefault(method, {}).setdefault(budget, []).append(record)
     out = {}
     for method, sweeps in table.items():
         out[method] = {}
         for budget, records in sweeps.items():
-            ok = [k for k, r in enumerate(records) if "error" not in r and "skipped" not in r]
+            ok = _with_path(records)
             out[method][budget] = {
                 "trials": len(ok),
                 "length_mean": _mean(_numbers(records, ok, "length")),
@@ -179,25 +189,27 @@ def summarize_budget(runs):
 
 
 def summarize_map(runs, methods, optimal_length):
-    """The ``maps[name]`` entry of the result from one map's trial records (see :mod:`ptr_ompl.benchmark.trials`)."""
-    solved = [r for r in runs if r["solved"]]
-    rrt = [r["RRT"] for r in solved]
-    raw_states = [r["RRT"]["states"] for r in solved]
-    homotopic = [r["homotopic_length"] for r in solved]
+    """The ``maps[name]`` entry of the result from one map's trials (their TrialRecords).
+
+    The planner's raw paths are summarized under ``"RRT"`` whatever the planner, each method under its name.
+    """
+    solved = [r for r in runs if r.solved]
+    rrt = [r.raw for r in solved]
+    raw_states = [r.raw.states for r in solved]
+    homotopic = [r.homotopic_length for r in solved]
     summaries = {"RRT": _summary(rrt, rrt, raw_states, homotopic, optimal_length)}
     for name in methods:
-        records = [r["methods"].get(name) for r in solved]
+        records = [r.methods.get(name) for r in solved]
         summaries[name] = _summary(records, rrt, raw_states, homotopic, optimal_length)
     rrt_mean = summaries["RRT"]["length_mean"]
     for summary in summaries.values():
         summary["length_pct_rrt"] = 100.0 * summary["length_mean"] / rrt_mean if rrt_mean else math.nan
-    combined = [r["RRT"]["time_ms"] + r["methods"]["PTR"]["time_ms"] for r in solved
-                if "time_ms" in r["methods"].get("PTR", {})]
+    combined = [r.raw.time_ms + ptr.time_ms for r in solved if (ptr := r.path_record("PTR")) is not None]
     return {
         "optimal_length": float(optimal_length),
         "trials": len(runs),
         "failures": len(runs) - len(solved),
-        "failed_trials": [r["trial"] for r in runs if not r["solved"]],
+        "failed_trials": [r.trial for r in runs if not r.solved],
         "homotopic_length_mean": _mean(np.array([h for h in homotopic if math.isfinite(h)], dtype=float)),
         "taut_trials": sum(1 for h in homotopic if math.isfinite(h)),
         "rrt_plus_ptr_time_ms_mean": _mean(np.array(combined, dtype=float)),
@@ -405,32 +417,25 @@ def _csv_rows(result):
     for name, entry in result["maps"].items():
         optimal = entry["optimal_length"]
         for run in entry.get("runs", []):
-            rrt = run["RRT"]
-            records = [("RRT", rrt)] + list(run["methods"].items())
-            for method, record in records:
-                row = {"map": name, "trial": run["trial"], "seed": run["seed"], "method": method,
-                       "solved": run["solved"], "error": record.get("error", ""), "skipped": record.get("skipped", "")}
-                if "length" in record and run["solved"]:
-                    length = record["length"]
-                    row.update(
-                        length=length, time_ms=record["time_ms"], states=record["states"],
-                        checks=record["checks"], valid=record["valid"],
-                        time_ratio=record["time_ms"] / rrt["time_ms"] if rrt["time_ms"] > 0 else "",
-                        length_pct_rrt=100.0 * length / rrt["length"],
-                        length_pct_optimal=100.0 * length / optimal,
-                        homotopic_gap_pct=100.0 * (length / run["homotopic_length"] - 1.0),
-                    )
-                    row.update({key: record.get(key) for key in _NEW_FIELDS})
-                    row = {k: ("" if v is None else v) for k, v in row.items()}
-                elif method == "RRT":
-                    row.update(time_ms=rrt["time_ms"], checks=rrt["checks"], motion_checks=rrt.get("motion_checks"),
-                               validity_calls=rrt.get("validity_calls"))
-                    row = {k: ("" if v is None else v) for k, v in row.items()}
-                yield row
+            raw = run.raw
+            for method, record in [("RRT", raw), *run.methods.items()]:
+                row = {"map": name, "trial": run.trial, "seed": run.seed, "method": method, "solved": run.solved,
+                       "error": record.error if isinstance(record, MethodError) else "",
+                       "skipped": record.skipped if isinstance(record, MethodSkipped) else ""}
+                if isinstance(record, PathRecord) and run.solved:
+                    length = record.length
+                    row.update({key: getattr(record, key) for key in _RECORD_FIELDS})
+                    row.update(time_ratio=record.time_ms / raw.time_ms if raw.time_ms > 0 else "",
+                               length_pct_rrt=100.0 * length / raw.length,
+                               length_pct_optimal=100.0 * length / optimal,
+                               homotopic_gap_pct=100.0 * (length / run.homotopic_length - 1.0))
+                elif record is raw:
+                    row.update({key: getattr(raw, key) for key in _PLANNING_FIELDS})
+                yield {k: ("" if v is None else v) for k, v in row.items()}
 
 
 def write_csv(result, filename):
-    """One row per (map, trial, method): the raw numbers behind the tables."""
+    """One row per (map, trial, method): the raw numbers behind the tables (the records' fields, and ratios)."""
     with open(filename, "w", newline="", encoding="utf-8") as handle:
         writer = csv.DictWriter(handle, fieldnames=_CSV_FIELDS)
         writer.writeheader()

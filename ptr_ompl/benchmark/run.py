@@ -15,7 +15,12 @@ From Python::
         print(f"skipped {name}: {reason}")
     print(format_tables(result))
 
-``result`` is the dict ``--json`` writes. Trial ``k`` uses seed ``seed + k``
+or, with the options made (and checked) first,
+``run_benchmark(["map1"], BenchOptions(trials=20, checker="discrete"))``
+(:class:`~ptr_ompl.benchmark.options.BenchOptions` lists them all).
+``result`` is what ``--json`` writes: ``result["maps"][name]["runs"]`` holds each
+trial's :class:`~ptr_ompl.benchmark.records.TrialRecord`, the schema every
+writer reads. Trial ``k`` uses seed ``seed + k``
 (OMPL gets ``seed + k + 1``; see :mod:`ptr_ompl.benchmark.trials` for why serial,
 parallel and Dask runs give the same paths). Parameters of OMPL's methods:
 ``ropeShortcutPath`` gets ``delta`` = half the map's step (15 px on the
@@ -24,61 +29,24 @@ bundled maps), ``simplify`` a budget of 1 ms; docs/results.md explains both.
 
 from __future__ import annotations
 
-import hashlib
 import json
 import math
-import numbers
-import os
 import platform
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
+from .options import (DEFAULT_BUDGETS, DEFAULT_CLI_JOBS, DEFAULT_ROPE_DELTA_PER_STEP, DEFAULT_SEED, DEFAULT_SIMPLIFY_TIME,
+                      DEFAULT_TIME_LIMIT, DEFAULT_TRIALS, BenchOptions)
+from .records import TrialRecord
 from .report import format_tables, summarize_budget, summarize_map, write_csv
-from .setups import (CHECKERS, DEFAULT_RESOLUTION, check_checker, check_planner, check_resolution, check_robot,
-                     lengths_in_map, make_scene, robot_config)
-from .trials import OMPL_METHODS, TrialTask, available_methods, budget_methods, check_methods, run_tasks
+from .setups import CHECKERS, DEFAULT_RESOLUTION, check_resolution, lengths_in_map, make_scene, robot_config
+from .trials import OMPL_METHODS, BenchMap, TrialTask, budget_methods, run_tasks
 from ..errors import ParameterError, StateSpaceError
 from ..robots import needs_map
 
-__all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json"]
-
-DEFAULT_TRIALS = 100
-DEFAULT_SEED = 0
-DEFAULT_JOBS = 1
-# The command line uses two worker processes: the default run then takes ~1.5 min on a 2-core
-# machine instead of ~2.5 under load; the targets are per-trial ratios measured inside one
-# process, so they do not care.
-DEFAULT_CLI_JOBS = min(2, os.cpu_count() or 1)
-DEFAULT_TIME_LIMIT = 10.0        # s per RRT run; generous: a failure means no exact path, not "slow"
-# ropeShortcutPath's delta as a fraction of the map's step. Its cost grows roughly with
-# (path length / delta)^2. `ptr-ompl bench --maps map1 --trials 3 --jobs 1 --methods
-# ropeShortcutPath --rope-delta D` (seed 0) measured, for D = 5 / 15 / 30 px: 3.3 s / 0.33 s /
-# 0.063 s per path (339x / 33x / 6.6x RRT's planning time) for 1448.8 / 1460.8 / 1486.0 px
-# against a taut string of 1443.7 px. 5 px would make map1 alone take ~5 min.
-DEFAULT_ROPE_DELTA_PER_STEP = 0.5
-# simplify(path, maxTime)'s budget: about PTR's own time per path. OMPL always finishes one
-# round (atLeastOnce), so this measures one round of simplify; with >= ~5 ms it converges
-# like simplifyMax on these maps.
-DEFAULT_SIMPLIFY_TIME = 0.001
-# --budget's max_checks values (None: unlimited): from under one motion check per raw waypoint to where
-# every budgeted method was within 0.1% of its unlimited mean length on map1, map3 and the maze with
-# --checker discrete (docs/results.md, Budgets).
-DEFAULT_BUDGETS = (30, 100, 300, 1000, 3000, None)
-
-
-def _count(value, what, minimum):
-    if isinstance(value, bool) or not isinstance(value, numbers.Integral) or value < minimum:
-        raise ParameterError(f"{what} {value!r} must be an integer >= {minimum}")
-    return int(value)
-
-
-def _seconds(value, what, *, allow_zero=False):
-    ok = isinstance(value, numbers.Real) and not isinstance(value, bool) and math.isfinite(value)
-    if not ok or value < 0 or (value == 0 and not allow_zero):
-        rule = ">= 0" if allow_zero else "> 0"
-        raise ParameterError(f"{what} {value!r} must be a finite number of seconds {rule}")
-    return float(value)
+__all__ = ["run_benchmark", "format_tables", "add_arguments", "run_from_args", "write_json", "read_json"]
 
 
 def _load_worlds(maps):
@@ -100,22 +68,6 @@ def _load_worlds(maps):
     if not worlds:
         raise ParameterError("no maps to run: give at least one bundled map name or map file")
     return worlds
-
-
-def _rope_delta(world, rope_delta):
-    if rope_delta is None:
-        return DEFAULT_ROPE_DELTA_PER_STEP * world.step
-    return _given_rope_delta(rope_delta)
-
-
-def _given_rope_delta(rope_delta):
-    """``--rope-delta`` checked; None (OMPL's default delta) where none is given."""
-    if rope_delta is None:
-        return None
-    ok = isinstance(rope_delta, numbers.Real) and not isinstance(rope_delta, bool) and math.isfinite(rope_delta)
-    if not ok or rope_delta <= 0:
-        raise ParameterError(f"rope_delta {rope_delta!r} must be a finite length > 0 (map units)")
-    return float(rope_delta)
 
 
 def _make_executor(jobs, dask):
@@ -149,80 +101,38 @@ def _optimal_length(world):
         return math.nan
 
 
-def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, methods=None, jobs=DEFAULT_JOBS,
-                  executor=None, progress=False, time_limit=DEFAULT_TIME_LIMIT, rope_delta=None,
-                  simplify_time=DEFAULT_SIMPLIFY_TIME, keep_paths=False, dask=None, checker=None, resolution=None,
-                  robot=None, planner=None, budget=None):
-    """Run the benchmark; a JSON-ready dict ``{"config": ..., "maps": {name: ...}}``.
+def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **settings):
+    """Run the benchmark; ``{"config": ..., "maps": {name: ...}}``, what ``--json`` writes.
 
     Parameters
     ----------
     maps : sequence of str, Path or PolygonMap, optional
-        Bundled map names or map files (default: the four bundled maps).
-    trials : int, keyword-only
-        Trials per map (default 100); trial ``k`` has seed ``seed + k``.
-    seed : int, keyword-only
-        First trial's seed (default 0).
-    methods : sequence of str, optional, keyword-only
-        Post-processors to run (default: all of ``trials.available_methods()``).
-    jobs : int, keyword-only
-        Worker processes (default 1: inline). Ignored when ``executor`` is given.
-        The workers are spawned, so a script calling this with ``jobs > 1``
-        needs the usual ``if __name__ == "__main__":`` guard.
+        Bundled map names or map files (default: the four bundled maps). A robot that brings its own
+        world (``robot="rod"``) runs as one map named after its kind.
+    options : BenchOptions, optional
+        The run's options (:class:`~ptr_ompl.benchmark.options.BenchOptions`; default: its defaults).
     executor : concurrent.futures.Executor, optional, keyword-only
         Runs the trials (a ProcessPoolExecutor, Dask's ``client.get_executor()``, ...);
-        the caller owns it.
+        the caller owns it. Without one, ``jobs`` worker processes (or ``dask``) run them.
     progress : bool, keyword-only
         Show a progress bar (only when stdout is a terminal).
-    time_limit : float, keyword-only
-        Seconds RRT may run per trial (default 10); no exact path by then is a failure.
-    rope_delta : float or None, keyword-only
-        ``ropeShortcutPath``'s delta in map units (default: half the map's step).
-    simplify_time : float, keyword-only
-        ``simplify(path, maxTime)``'s budget in seconds (default 0.001).
-    keep_paths : bool, keyword-only
-        Keep every trial's waypoints in ``maps[name]["runs"][k]["paths"]`` (for figures).
-    dask : str or None, keyword-only
-        Address of a Dask scheduler to run the trials on (needs ``distributed``).
-    checker : {"exact", "si", "discrete", "raster"} or None, keyword-only
-        The checkers every trial plans and post-processes with (default ``exact``; see
-        :mod:`ptr_ompl.benchmark.setups`); a ``robot`` implies ``discrete``. ``raster`` needs
-        image maps: their pixel grid, one lookup per state, behind OMPL's discrete validator.
-    resolution : float or None, keyword-only
-        OMPL's validity-checking resolution for ``discrete`` and ``raster`` (default 0.01, OMPL's own,
-        or the robot scene's own ``resolution`` where it recommends one: the Panda's 0.005).
-    robot : str, sequence of str, (float, float) or None, keyword-only
-        ``--robot``'s words: ``"box 20 10"`` (``(20, 10)`` is short for it), ``"car dubins 20"``, ... (the kinds
-        of :data:`ptr_ompl.robots.ROBOT_KINDS`): plan in the scene's space, states checked exactly by the
-        scene, motions by OMPL's discrete validator.
-    planner : str or None, keyword-only
-        An ``ompl.geometric`` planner name (default ``RRT``); range = the map's step where it has one.
-    budget : sequence of int (or None: unlimited), True, or None, keyword-only
-        The ``max_checks`` values to sweep for the post-processors that take it
-        (True: :data:`DEFAULT_BUDGETS`); None: no sweep.
+    **settings
+        Any field of :class:`~ptr_ompl.benchmark.options.BenchOptions` (``trials=20, seed=0, jobs=2``,
+        ``methods=["PTR"]``, ``checker="discrete"``, ``robot="box 20 10"``, ``budget=True``, ...): the
+        options are made from them (over ``options`` when both are given) and checked once, before
+        anything runs.
 
     Returns
     -------
     dict
-        ``maps[name]`` holds ``optimal_length``, ``trials``, ``failures``, ``methods``
-        (``"RRT"``, ``"PTR"``, OMPL's names, ...: length, time, states, checks, validity
-        statistics) and ``runs`` (every trial's raw records).
+        ``config`` (every setting of the run, the seeding rule, versions) and ``maps[name]``:
+        ``optimal_length``, ``trials``, ``failures``, ``methods`` (per-method summaries:
+        ``"RRT"`` for the planner, ``"PTR"``, OMPL's names, ...: length, time, states, checks,
+        validity statistics), ``budget`` (with a sweep) and ``runs``, every trial's
+        :class:`~ptr_ompl.benchmark.records.TrialRecord`.
     """
-    from ..adapters import MAX_SEED
-
-    trials = _count(trials, "trials", 1)
-    seed = _count(seed, "seed", 0)
-    if seed + trials - 1 > MAX_SEED:
-        raise ParameterError(f"seed {seed} + {trials} trials exceeds the largest seed {MAX_SEED}")
-    jobs = _count(jobs, "jobs", 1)
-    time_limit = _seconds(time_limit, "time_limit")
-    simplify_time = _seconds(simplify_time, "simplify_time", allow_zero=True)
-    chosen = check_methods(methods, available_methods())
-    robot = check_robot(robot)
-    checker = check_checker(checker, robot)
-    given_resolution = resolution
-    planner = check_planner(planner)
-    budgets = _budgets(budget)
+    options = BenchOptions(**settings) if options is None else replace(options, **settings)
+    robot = options.robot
     mapless = robot is not None and not needs_map(robot)
     worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
     # every scene is built here once, so a bad kind, argument or query fails before any trial runs; a
@@ -237,26 +147,20 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         raise StateSpaceError("; ".join(f"{name}: {reason}" for name, reason in skipped.items()))
     worlds = [(name, world) for name, world in worlds if name in scenes]
     # a scene may recommend its own resolution (the Panda's: OMPL's 0.01 lets the hand move more than a
-    # board's thickness between checked states); --resolution overrides it
+    # board's thickness between checked states); the resolution given overrides it
+    resolution = options.resolution
     recommended = {getattr(scene, "resolution", None) for scene in scenes.values() if scene is not None}
-    if given_resolution is None and len(recommended) == 1 and None not in recommended:
-        given_resolution = recommended.pop()
-    resolution = check_resolution(given_resolution)
+    if resolution is None and len(recommended) == 1 and None not in recommended:
+        resolution = recommended.pop()
+    options = replace(options, resolution=check_resolution(resolution))
     in_map = {name: lengths_in_map(world, scenes[name]) for name, world in worlds}
-    deltas = {name: _rope_delta(world, rope_delta) if in_map[name] else _given_rope_delta(rope_delta)
-              for name, world in worlds}
-    tasks = []
-    for name, world in worlds:
-        data = world.to_dict() if world is not None else None
-        if world is not None and world.raster is not None:      # the pixel grid travels with the map
-            data["raster"] = world.raster.to_dict()
-        key = hashlib.sha1(json.dumps(data, sort_keys=True).encode()).hexdigest()
-        tasks += [TrialTask(name, data, key, k, seed + k, chosen, time_limit, deltas[name], simplify_time,
-                            keep_paths, checker, resolution, robot, planner, budgets) for k in range(trials)]
+    deltas = {name: options.rope_delta_for(world, in_map[name]) for name, world in worlds}
+    bench_maps = [BenchMap.of(name, world) for name, world in worlds]
+    tasks = [TrialTask(bench_map, k, options) for bench_map in bench_maps for k in range(options.trials)]
     optimal = {name: _optimal_length(world) if in_map[name] else math.nan for name, world in worlds}
     owned_shutdown = None
     if executor is None:
-        executor, owned_shutdown = _make_executor(jobs, dask)
+        executor, owned_shutdown = _make_executor(options.jobs, options.dask)
     started = time.perf_counter()
     try:
         runs = run_tasks(tasks, executor=executor, progress=progress)
@@ -264,46 +168,37 @@ def run_benchmark(maps=None, *, trials=DEFAULT_TRIALS, seed=DEFAULT_SEED, method
         if owned_shutdown is not None:
             owned_shutdown()
     wall = time.perf_counter() - started
-    result = {"config": _config(worlds, trials, seed, chosen, jobs, executor, time_limit, deltas,
-                                rope_delta, simplify_time, wall), "maps": {}}
-    result["config"].update(_setup_config(checker, resolution, robot, planner, budgets, chosen))
-    result["config"].update(robot_config(robot, planner, worlds, scenes, in_map, rope_delta, maps))
-    result["config"]["skipped_maps"] = skipped
+    config = _config(worlds, options, executor, deltas, wall)
+    config.update(_setup_config(options))
+    config.update(robot_config(robot, options.planner, worlds, scenes, in_map, options.rope_delta, maps))
+    config["skipped_maps"] = skipped
+    result = {"config": config, "maps": {}}
     for name, world in worlds:
-        map_runs = [r for task, r in zip(tasks, runs) if task.map_name == name]
-        entry = summarize_map(map_runs, chosen, optimal[name])
+        map_runs = [r for task, r in zip(tasks, runs) if task.map.name == name]
+        entry = summarize_map(map_runs, options.methods, optimal[name])
         entry["map"] = world.to_dict() if world is not None else None
         entry["units"] = scenes[name].units if scenes[name] is not None else world.units
         entry["runs"] = map_runs
-        if budgets:
+        if options.budget:
             entry["budget"] = summarize_budget(map_runs)
         result["maps"][name] = entry
     return result
 
 
-def _budgets(budget):
-    """The sweep's max_checks values as a tuple (None = unlimited), empty for no sweep."""
-    if budget is None or budget is False:
-        return ()
-    if budget is True:
-        return DEFAULT_BUDGETS
-    values = [None if value is None else _count(value, "budget", 1) for value in budget]
-    return tuple(sorted({v for v in values if v is not None})) + ((None,) if None in values or not values else ())
-
-
-def _setup_config(checker, resolution, robot, planner, budgets, methods):
+def _setup_config(options):
+    checker = options.checker
     config = {
         "checker": checker,
-        "resolution": resolution if checker in ("discrete", "raster") else None,
-        "robot": " ".join(robot) if robot is not None else None,
-        "planner": (f"ompl.geometric.{planner}, range = map step where it has one, until its first exact "
+        "resolution": options.resolution if checker in ("discrete", "raster") else None,
+        "robot": " ".join(options.robot) if options.robot is not None else None,
+        "planner": (f"ompl.geometric.{options.planner}, range = map step where it has one, until its first exact "
                     "solution or the time limit"),
-        "planner_name": planner,
+        "planner_name": options.planner,
         "state_space": "R^2",
     }
-    if budgets:
-        config["budgets"] = ["none" if b is None else b for b in budgets]
-        config["budget_methods"] = budget_methods(methods)
+    if options.budget:
+        config["budgets"] = ["none" if b is None else b for b in options.budget]
+        config["budget_methods"] = budget_methods(options.methods)
     return config
 
 
@@ -316,10 +211,10 @@ def _package_version(name):
         return "unknown"
 
 
-def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, rope_delta, simplify_time, wall):
+def _config(worlds, options, executor, deltas, wall):
     from ..version import __version__
 
-    rule = (f"{DEFAULT_ROPE_DELTA_PER_STEP:g} x map step" if rope_delta is None else f"{rope_delta:g}")
+    rule = f"{DEFAULT_ROPE_DELTA_PER_STEP:g} x map step" if options.rope_delta is None else f"{options.rope_delta:g}"
     if all(delta is None for delta in deltas.values()):
         rule = "OMPL's default (1.0 in the space's distance)"
     present = [(name, world) for name, world in worlds if world is not None]
@@ -328,17 +223,16 @@ def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, r
         "map_files": {name: str(world.source) if world.source is not None else None for name, world in present},
         "map_steps": {name: world.step for name, world in present},
         "map_units": {name: world.units for name, world in present},
-        "trials": trials,
-        "seed": seed,
+        "trials": options.trials,
+        "seed": options.seed,
         "seeding": "trial k: ptr_ompl seed seed + k, i.e. ompl.util.RNG.setSeed(seed + k + 1) before the "
                    "trial's objects exist; each post-processor reseeded from (trial seed, its name)",
-        "planner": "ompl.geometric.RRT, range = map step, default goal bias, first exact solution",
-        "time_limit": time_limit,
-        "methods": ["RRT", *methods],
+        "time_limit": options.time_limit,
+        "methods": ["RRT", *options.methods],
         "rope_delta": rule,
         "rope_delta_px": deltas,
-        "simplify_time": simplify_time,
-        "jobs": jobs,
+        "simplify_time": options.simplify_time,
+        "jobs": options.jobs,
         "executor": type(executor).__name__ if executor is not None else "inline",
         "wall_time_s": wall,
         "ptr_ompl_version": __version__,
@@ -348,19 +242,30 @@ def _config(worlds, trials, seed, methods, jobs, executor, time_limit, deltas, r
     }
 
 
+def _plain(value):
+    """``value`` as JSON: every TrialRecord as its dict (no kept waypoints), NaN and infinities as None."""
+    if isinstance(value, TrialRecord):
+        value = value.to_dict()
+    if isinstance(value, float) and not math.isfinite(value):
+        return None
+    if isinstance(value, dict):
+        return {k: _plain(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_plain(v) for v in value]
+    return value
+
+
 def write_json(result, filename):
-    """Write ``result`` as JSON (without the waypoint lists kept for figures); NaN becomes null."""
+    """Write ``result`` as JSON: the records as plain dicts, without the waypoints kept for figures; NaN is null."""
+    Path(filename).write_text(json.dumps(_plain(result), indent=1) + "\n", encoding="utf-8")
 
-    def clean(value):
-        if isinstance(value, float) and not math.isfinite(value):
-            return None
-        if isinstance(value, dict):
-            return {k: clean(v) for k, v in value.items() if k != "paths"}
-        if isinstance(value, (list, tuple)):
-            return [clean(v) for v in value]
-        return value
 
-    Path(filename).write_text(json.dumps(clean(result), indent=1) + "\n", encoding="utf-8")
+def read_json(filename):
+    """A result :func:`write_json` wrote, every trial read back into a TrialRecord (the summaries as written)."""
+    result = json.loads(Path(filename).read_text(encoding="utf-8"))
+    for entry in result["maps"].values():
+        entry["runs"] = [TrialRecord.from_dict(run) for run in entry.get("runs", [])]
+    return result
 
 
 def add_arguments(parser):
@@ -464,11 +369,7 @@ def run_from_args(args):
             import matplotlib  # noqa: F401  (checked before a long run, not after it)
         except ImportError:
             raise ParameterError("--figures needs matplotlib: pip install 'ptr-ompl[plot]'") from None
-    result = run_benchmark(args.maps, trials=args.trials, seed=args.seed, methods=args.methods, jobs=args.jobs,
-                           progress=True, time_limit=args.time_limit, rope_delta=args.rope_delta,
-                           simplify_time=args.simplify_time, keep_paths=args.figures is not None,
-                           dask=args.dask, checker=args.checker, resolution=args.resolution, robot=args.robot,
-                           planner=args.planner, budget=_cli_budget(args.budget))
+    result = run_benchmark(args.maps, BenchOptions.from_args(args), progress=True)
     for name, reason in result["config"].get("skipped_maps", {}).items():
         print(f"skipped {name}: {reason}")
     print(format_tables(result))
@@ -480,13 +381,6 @@ def run_from_args(args):
         print(f"wrote {path}")
     print(f"wall time {time.perf_counter() - started:.1f} s")
     return 0
-
-
-def _cli_budget(values):
-    """``--budget`` alone sweeps the defaults; ``--budget 100 300`` those values and unlimited."""
-    if values is None:
-        return None
-    return True if not values else [*values, None]
 
 
 def _command_line():
