@@ -86,7 +86,7 @@ def test_other_planners_run(planner):
     result = run_benchmark([wall_world()], trials=1, seed=0, methods=("PTR",), planner=planner, time_limit=5.0)
     assert result["config"]["planner_name"] == planner
     entry = result["maps"]["wall"]
-    assert entry["failures"] == 0 and entry["methods"]["PTR"]["valid_fraction"] == 1.0
+    assert entry["failures"] == 0 and entry["methods"]["PTR"]["valid_exact_fraction"] == 1.0
     assert format_tables(result).count(f"{planner} (planning)") == 1
 
 

@@ -20,8 +20,8 @@ from ptr_ompl.benchmark import run_benchmark, write_json
 from ptr_ompl.cli import main
 
 FAST_METHODS = ("PTR", "reduceVertices", "ropeShortcutPath", "simplifyMax")
-REQUIRED_KEYS = ("length_mean", "length_std", "time_ms_median", "time_ms_mean", "states_mean", "checks_mean",
-                 "valid_fraction", "time_ratio_median")
+REQUIRED_KEYS = ("length_mean", "length_std", "time_ms_median", "time_ms_mean", "states_mean",
+                 "motion_checks_mean", "valid_exact_fraction", "time_ratio_median")
 
 
 def wall_world(name="wall"):
@@ -63,7 +63,7 @@ def test_result_has_the_documented_shape(serial, tmp_path):
     for name, summary in entry["methods"].items():
         for key in REQUIRED_KEYS:
             assert isinstance(summary[key], (int, float)), (name, key)
-        assert summary["valid_fraction"] == 1.0
+        assert summary["valid_exact_fraction"] == 1.0
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6
     for name in FAST_METHODS:     # each method's time over RRT's in the same trial, median over the trials
         ratios = [run["methods"][name]["time_ms"] / run["raw"]["time_ms"] for run in entry["runs"]]
@@ -292,7 +292,7 @@ def test_bundled_map_trial_is_valid_for_every_method():
     entry = result["maps"]["map2"]
     assert list(entry["methods"])[1:] == available_methods()
     for name, summary in entry["methods"].items():
-        assert summary["valid_fraction"] == 1.0 and summary["errors"] == 0, name
+        assert summary["valid_exact_fraction"] == 1.0 and summary["errors"] == 0, name
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6, name
     assert entry["methods"]["PTR"]["length_mean"] <= entry["methods"]["RRT"]["length_mean"]
     assert entry["map"] == load_map("map2").to_dict()

@@ -130,8 +130,6 @@ def _summary(records, rrt_records, raw_states, homotopic, optimal):
         "time_ratio_median": _median(ratio),
         "states_mean": _mean(_numbers(records, ok, "states")),
         "checks_per_waypoint_mean": _mean(checks / waypoints),
-        "checks_mean": _mean(checks),
-        "valid_fraction": _mean(_numbers(records, ok, "valid_exact")),
         "motion_checks_mean": _mean(checks),
         "validity_calls_mean": _mean(_numbers(records, ok, "validity_calls")),
         "validity_calls_median": _median(_numbers(records, ok, "validity_calls")),
@@ -320,8 +318,8 @@ def _extended_table(entry, planner="RRT"):
             f"{_fmt(s['homotopic_gap_pct_mean'], '+8.1f')}%{_fmt(100 * s['below_homotopic_fraction'], '5.0f')}%"
             f"{_fmt(s['time_ms_median'], '9.2f')}{_fmt(s['time_ms_mean'], '9.2f')}"
             f"{_fmt(s['time_ratio_median'], '8.3f')}{_fmt(s['states_mean'], '8.1f')}"
-            f"{_fmt(s['checks_mean'], '10.1f')}{_fmt(s['checks_per_waypoint_mean'], '8.2f')}"
-            f"{_fmt(100 * s['valid_fraction'], '6.0f')}%{_fmt(s.get('validity_calls_mean', math.nan), '10.1f')}"
+            f"{_fmt(s['motion_checks_mean'], '10.1f')}{_fmt(s['checks_per_waypoint_mean'], '8.2f')}"
+            f"{_fmt(100 * s['valid_exact_fraction'], '6.0f')}%{_fmt(s.get('validity_calls_mean', math.nan), '10.1f')}"
             f"{_fmt(s.get('own_us_per_call_median', math.nan), '9.2f')}"
             f" {_percent(s.get('valid_own_fraction', math.nan))}{_percent(s.get('collides_10x_fraction', math.nan))}"
             f"  {'' if name == 'RRT' else versus_ptr(s, ptr)}"
