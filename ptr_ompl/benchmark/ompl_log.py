@@ -49,7 +49,6 @@ _SIMPLIFIED_PROPERTIES = (
     ("simplification motion checks", "INTEGER"),
     ("simplification validity calls", "INTEGER"),
     ("simplified solution valid own checker", "BOOLEAN"),
-    ("simplified solution valid exact", "BOOLEAN"),
     ("simplified solution collides 10x", "BOOLEAN"),
 )
 
@@ -90,8 +89,7 @@ def _run_row(run, method):
             values += [None] * len(_SIMPLIFIED_PROPERTIES)
         else:
             values += [record.time_ms / 1000.0, record.length, record.states - 1, record.valid_exact,
-                       record.motion_checks, record.validity_calls, record.valid_own, record.valid_exact,
-                       record.collides_10x]
+                       record.motion_checks, record.validity_calls, record.valid_own, record.collides_10x]
         kinds += [kind for _, kind in _SIMPLIFIED_PROPERTIES]
     return "".join(f"{_value(v, k)}; " for v, k in zip(values, kinds))
 
