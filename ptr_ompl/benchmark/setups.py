@@ -193,11 +193,6 @@ class BenchSetup:
         return self._batch or None
 
     @property
-    def robot(self):
-        """The robot's kind (``"car dubins 20"``), None for the point robot."""
-        return None if self.scene is None else self.scene.kind
-
-    @property
     def si(self):
         return self.ss.getSpaceInformation()
 
