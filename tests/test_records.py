@@ -156,3 +156,5 @@ def test_run_benchmark_takes_the_options_or_their_fields():
     assert overridden["maps"]["wall"]["runs"][0].seed == 5
     with pytest.raises(TypeError, match="trails"):
         run_benchmark([wall_world()], trails=3)
+    with pytest.raises(ParameterError, match="options 20 must be a BenchOptions"):
+        run_benchmark([wall_world()], 20)

@@ -95,6 +95,10 @@ def _budgets(budget):
 class BenchOptions:
     """Every option of a benchmark run, checked and normalized when it is made.
 
+    Made, every field holds its normalized value (``methods``, ``robot`` and ``budget`` tuples, ``checker``
+    and ``planner`` names), and making it again from those values (``dataclasses.replace``) gives the same
+    options. A trial reads what it needs from the one instance its task carries.
+
     Parameters
     ----------
     trials : int
@@ -157,8 +161,10 @@ class BenchOptions:
     def __post_init__(self) -> None:
         from ..adapters import MAX_SEED
 
-        # checked in the order of the parameters a user is most likely to get wrong first; each field
-        # is then replaced by its normalized value (the way a frozen dataclass sets its own fields)
+        # checked in the order run_benchmark checked them before there were options (the first bad value
+        # is the one reported; rope_delta and resolution, checked after the scenes were built then, now
+        # come before them); each field then holds its normalized value, set the way a frozen dataclass
+        # sets its own fields
         checked: dict[str, Any] = {"trials": _count(self.trials, "trials", 1), "seed": _count(self.seed, "seed", 0)}
         if checked["seed"] + checked["trials"] - 1 > MAX_SEED:
             raise ParameterError(f"seed {checked['seed']} + {checked['trials']} trials exceeds the largest seed "

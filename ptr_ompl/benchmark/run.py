@@ -131,6 +131,9 @@ def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **s
         validity statistics), ``budget`` (with a sweep) and ``runs``, every trial's
         :class:`~ptr_ompl.benchmark.records.TrialRecord`.
     """
+    if options is not None and not isinstance(options, BenchOptions):
+        raise ParameterError(f"options {options!r} must be a BenchOptions (or give its fields as keywords: "
+                             "trials=..., seed=..., ...)")
     options = BenchOptions(**settings) if options is None else replace(options, **settings)
     robot = options.robot
     mapless = robot is not None and not needs_map(robot)
