@@ -158,3 +158,35 @@ def test_run_benchmark_takes_the_options_or_their_fields():
         run_benchmark([wall_world()], trails=3)
     with pytest.raises(ParameterError, match="options 20 must be a BenchOptions"):
         run_benchmark([wall_world()], 20)
+
+
+def _path(length, calls=10, time_ms=1.0):
+    from ptr_ompl.benchmark.records import PathRecord
+
+    return PathRecord(length=length, time_ms=time_ms, checker_ms=0.0, states=3, motion_checks=None,
+                      validity_calls=calls, valid_exact=True, valid_own=True, collides_10x=False)
+
+
+def test_the_per_trial_comparison_sees_the_worst_trial_the_mean_hides():
+    from ptr_ompl.benchmark.records import TrialRecord
+    from ptr_ompl.benchmark.report import format_map_tables, summarize_map, versus_reference
+
+    # 20 trials: the method ties simplifyMax on 19 and is 1.5x on trial 7; calls half, time double
+    runs = [TrialRecord(trial=k, seed=k, status=6, solved=True, approximate=False, graph_states=5,
+                        raw=_path(20.0), raw_path_sha1=None, homotopic_length=math.nan,
+                        methods={"simplifyMax": _path(10.0, calls=40, time_ms=1.0),
+                                 "TautDropIn": _path(15.0 if k == 7 else 10.0, calls=20, time_ms=2.0)})
+            for k in range(20)]
+    v = versus_reference(runs, "TautDropIn")
+    assert v["trials"] == 20 and v["worst_trial"] == 7
+    assert v["length_ratio_mean"] == pytest.approx(1.025) and v["length_ratio_max"] == pytest.approx(1.5)
+    assert 1.0 < v["length_ratio_p95"] < 1.5               # numpy's linear percentile between the two largest
+    assert (v["calls_ratio_median"], v["time_ratio_median"]) == (0.5, 2.0)
+    entry = summarize_map(runs, ["simplifyMax", "TautDropIn"], 9.0)
+    assert entry["methods"]["TautDropIn"]["versus_simplifyMax"] == v
+    assert "versus_simplifyMax" not in entry["methods"]["simplifyMax"]
+    assert "1.500      7" in format_map_tables("m", {**entry, "units": "px"})
+    # no trial where both made a path: no comparison
+    alone = [TrialRecord(trial=0, seed=0, status=6, solved=True, approximate=False, graph_states=5, raw=_path(20.0),
+                         raw_path_sha1=None, homotopic_length=math.nan, methods={"TautDropIn": _path(10.0)})]
+    assert versus_reference(alone, "TautDropIn") is None

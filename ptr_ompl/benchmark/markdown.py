@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .report import PAPER_TABLES, map_targets, taut_share_text, versus_ptr
+from .report import PAPER_TABLES, REFERENCE, map_targets, taut_share_text, versus_ptr
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 
@@ -102,6 +102,23 @@ def _method_rows(entry):
     return rows
 
 
+def _versus_rows(entry, reference=REFERENCE):
+    found = [(name, s["versus_" + reference]) for name, s in entry["methods"].items()
+             if s.get("versus_" + reference)]
+    if not found:
+        return []
+    rows = ["", f"Per trial against {reference}, on the same raw path (what one user gets, not the mean): the "
+            "length ratio's mean, 95th percentile and maximum, the trial of the maximum, and the median per-trial "
+            "ratio of validity calls and of time:", "",
+            f"| method | trials | length / {reference}, mean | p95 | max | worst trial | calls / {reference}, median "
+            f"| time / {reference}, median |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, v in found:
+        rows.append(f"| {name} | {v['trials']} | {_f(v['length_ratio_mean'], '.3f')} | {_f(v['length_ratio_p95'], '.3f')} "
+                    f"| {_f(v['length_ratio_max'], '.3f')} | {v['worst_trial']} | {_f(v['calls_ratio_median'], '.2f')} "
+                    f"| {_f(v['time_ratio_median'], '.2f')} |")
+    return rows
+
+
 def _target_rows(result):
     rows = ["| map | PTR time / RRT time (median / median) | checks per waypoint | PTR length / RRT length |",
             "|---|---:|---:|---:|"]
@@ -178,6 +195,7 @@ def format_markdown(result, *, command, discussion=None):
             *_paper_rows(name, entry),
             "",
             *_method_rows(entry),
+            *_versus_rows(entry),
         ]
     lines += ["", "## Discussion", "", DISCUSSION_BEGIN, discussion if discussion else _PLACEHOLDER, DISCUSSION_END,
               ""]

@@ -186,6 +186,49 @@ def summarize_budget(runs):
     return out
 
 
+REFERENCE = "simplifyMax"      # the per-trial comparison's reference: OMPL's strongest stock simplifier
+
+
+def _ratios(solved, name, key, reference=REFERENCE):
+    """Per solved trial where both made a path: (trial, ``name``'s ``key`` / the reference's ``key``)."""
+    out = []
+    for run in solved:
+        mine, theirs = run.path_record(name), run.path_record(reference)
+        if mine is None or theirs is None:
+            continue
+        a, b = getattr(mine, key), getattr(theirs, key)
+        if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or b <= 0:
+            continue
+        out.append((run.trial, a / b))
+    return out
+
+
+def versus_reference(solved, name, reference=REFERENCE):
+    """Per-trial ratios of ``name`` to ``reference`` on the same raw path: what one user sees, not the mean.
+
+    ``{"trials", "length_ratio_mean", "length_ratio_p95", "length_ratio_max", "worst_trial",
+    "calls_ratio_median", "time_ratio_median"}`` (lengths: the worst trial is the one of the largest
+    length ratio; p95: numpy's linear percentile), or None where no trial has both paths.
+    """
+    lengths = _ratios(solved, name, "length", reference)
+    if not lengths:
+        return None
+    values = np.array([r for _, r in lengths], dtype=float)
+    worst = max(lengths, key=lambda item: item[1])
+    calls = np.array([r for _, r in _ratios(solved, name, "validity_calls", reference)], dtype=float)
+    times = np.array([r for _, r in _ratios(solved, name, "time_ms", reference)], dtype=float)
+    return {
+        "reference": reference,
+        "trials": len(lengths),
+        "length_ratio_mean": _mean(values),
+        "length_ratio_p95": float(np.percentile(values, 95)),
+        "length_ratio_max": float(values.max()),
+        "worst_trial": int(worst[0]),
+        "calls_ratio_median": _median(calls),
+        "time_ratio_median": _median(times),
+    }
+
+
 def summarize_map(runs, methods, optimal_length):
     """The ``maps[name]`` entry of the result from one map's trials (their TrialRecords).
 
@@ -202,6 +245,9 @@ def summarize_map(runs, methods, optimal_length):
     rrt_mean = summaries["RRT"]["length_mean"]
     for summary in summaries.values():
         summary["length_pct_rrt"] = 100.0 * summary["length_mean"] / rrt_mean if rrt_mean else math.nan
+    for name in methods:
+        if name != REFERENCE and REFERENCE in methods:
+            summaries[name]["versus_" + REFERENCE] = versus_reference(solved, name)
     combined = [r.raw.time_ms + ptr.time_ms for r in solved if (ptr := r.path_record("PTR")) is not None]
     return {
         "optimal_length": float(optimal_length),
@@ -329,6 +375,23 @@ def _extended_table(entry, planner="RRT"):
     return rows
 
 
+def versus_reference_rows(entry, reference=REFERENCE):
+    """Per trial against ``reference``: the mean, 95th percentile and maximum length ratio, as text rows."""
+    found = [(name, s["versus_" + reference]) for name, s in entry["methods"].items()
+             if s.get("versus_" + reference)]
+    if not found:
+        return []
+    rows = [f"{'per trial / ' + reference:28s}{'trials':>7s}{'length':>8s}{'p95':>8s}{'max':>8s}{'worst':>7s}"
+            f"{'calls':>8s}{'time':>8s}"]
+    for name, v in found:
+        rows.append(f"{name:28s}{v['trials']:7d}{_fmt(v['length_ratio_mean'], '8.3f')}"
+                    f"{_fmt(v['length_ratio_p95'], '8.3f')}{_fmt(v['length_ratio_max'], '8.3f')}{v['worst_trial']:7d}"
+                    f"{_fmt(v['calls_ratio_median'], '8.2f')}{_fmt(v['time_ratio_median'], '8.2f')}")
+    rows.append("  (length: mean of the per-trial ratio, its 95th percentile and maximum; worst: that trial; "
+                "calls, time: median per-trial ratio)")
+    return rows
+
+
 def _budget_table(entry):
     budget = entry.get("budget")
     if budget is None:
@@ -367,6 +430,9 @@ def format_map_tables(name, entry, planner="RRT"):
     rows = [head, ""]
     rows += _paper_table(name, entry)
     rows += ["", *_extended_table(entry, planner), "", _targets_line(name, entry)]
+    versus = versus_reference_rows(entry)
+    if versus:
+        rows += ["", *versus]
     budget = _budget_table(entry)
     if budget:
         rows += ["", *budget]
