@@ -10,6 +10,8 @@ benchmark: ``ptr-ompl bench --robot KIND [ARGS ...]`` plans on these scenes.
   ``pybullet_data`` before a table and a shelf, checked by pybullet (the ``arm``
   extra: ``pip install 'ptr-ompl[arm]'``; imported only when the kind is built).
 * :mod:`.rigid_body`: :class:`~.rigid_body.RodThroughWindow`, a rod in SE(3) through a window in a wall.
+* :mod:`.kinematic_chain`: :class:`~.kinematic_chain.KinematicChain`, ``chain N``: OMPL's
+  KinematicChainBenchmark (a planar chain of N links in a compound of N ``SO2StateSpace``, its horn).
 * :mod:`.registry`: :data:`ROBOT_KINDS` and :func:`make_robot`.
 """
 

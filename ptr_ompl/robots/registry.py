@@ -6,6 +6,7 @@ from collections.abc import Callable, Sequence
 
 from ..errors import ParameterError
 from .base import RobotScene
+from .kinematic_chain import make_kinematic_chain
 from .planar import make_box, make_car
 from .planar_arm import make_planar_arm
 
@@ -19,13 +20,14 @@ ROBOT_KINDS: dict[str, Callable[..., RobotScene]] = {
     "panda": lambda world, args: make_panda(args),
     "rod": lambda world, args: make_rod(args),
     "arm": make_planar_arm,
+    "chain": lambda world, args: make_kinematic_chain(args),
     # ---- more kinds go here, with their import at the top
 }
 # how each kind is called, for error messages and --help
 ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda [URDF]",
-               "rod": "rod"}
+               "rod": "rod", "chain": "chain N"}
 # kinds that bring their own world: --maps does not apply, the factory gets world None
-MAPLESS_KINDS = frozenset({"panda", "rod"})
+MAPLESS_KINDS = frozenset({"panda", "rod", "chain"})
 
 
 def make_panda(args: Sequence[str]) -> RobotScene:
