@@ -53,6 +53,7 @@ def test_installed_package_carries_its_maps():
     # Bundled maps must load from wherever ptr_ompl is imported (a wheel install has no maps/ beside it).
     from ptr_ompl.maps.loading import bundled_dir
 
-    assert sorted(p.name for p in bundled_dir().glob("*.json")) == [f"map{i}.json" for i in range(1, 5)] + ["workcell.json"]
+    assert sorted(p.name for p in bundled_dir().glob("*.json")) == \
+        ["doors.json"] + [f"map{i}.json" for i in range(1, 5)] + ["workcell.json"]
     assert sorted(p.name for p in (bundled_dir() / "images").iterdir()) == [
         f"{name}.{ext}" for name in ("floorplan", "maze") for ext in ("json", "pgm", "yaml")]

@@ -1,4 +1,4 @@
-"""The bundled maps (maps/map1.json .. map4.json, maps/workcell.json): shape, query, connectivity and canonical files."""
+"""The bundled maps (maps/map1.json .. map4.json, workcell.json, doors.json): shape, query, connectivity, canonical files."""
 
 import json
 import math
@@ -13,7 +13,8 @@ from ptr_ompl import PolygonMap, bundled_map_names, load_map
 from ptr_ompl.maps.loading import bundled_dir
 
 PAPER_MAPS = ["map1", "map2", "map3", "map4"]
-ROBOT_MAPS = ["workcell"]          # drawn for the planar arm of --robot arm N
+ROBOT_MAPS = ["doors", "workcell"]     # drawn for the box of --robot box 6 2 and the planar arm of --robot arm N
+SIZES = {"doors": (100.0, 100.0, 30.0)}   # width, height, step; the others are the paper's 600 x 600 px, step 30
 
 
 def test_the_four_paper_maps_are_bundled():
@@ -22,7 +23,7 @@ def test_the_four_paper_maps_are_bundled():
 
 def test_robot_maps_are_listed_only_when_asked_so_the_defaults_stay_the_papers_four():
     assert bundled_map_names() == PAPER_MAPS
-    assert bundled_map_names(robots=True) == PAPER_MAPS + ROBOT_MAPS
+    assert bundled_map_names(robots=True) == sorted(PAPER_MAPS + ROBOT_MAPS)
     assert set(ROBOT_MAPS) <= set(bundled_map_names(images=True, robots=True))
 
 
@@ -32,7 +33,7 @@ def world(request):
 
 
 def test_size_step_and_name(world):
-    assert (world.width, world.height, world.step) == (600.0, 600.0, 30.0)
+    assert (world.width, world.height, world.step) == SIZES.get(world.name, (600.0, 600.0, 30.0))
     assert world.name in PAPER_MAPS + ROBOT_MAPS
     assert world.description.strip(), "each bundled map says how it was designed"
 
@@ -133,3 +134,35 @@ def test_workcell_gives_the_arm_a_query_whose_straight_joint_motion_collides(lin
     write(b, goal)
     assert si.isValid(a) and si.isValid(b)
     assert not si.checkMotion(a, b)
+
+
+def test_doors_lets_the_6_x_2_box_through_each_door_only_near_its_middle():
+    # the map's point for --robot box 6 2: every door is 7 px wide, the box's greatest extent across a
+    # door (its diagonal, 6.32 px) fits, but the margin is small: turned across the door, the box's centre
+    # has 1 px of play in a 7 px door (6 px of box), so a point's path is far from a box's
+    from ptr_ompl.robots.footprint import box_footprint_test
+
+    world = load_map("doors")
+    fits = box_footprint_test(world, 6.0, 2.0)
+    assert fits(*world.start, 0.0) and fits(*world.goal, 0.0)
+    for x, door in ((36.25, 25.0), (66.25, 75.0)):              # each wall's middle, each door's middle
+        assert fits(x, door, 0.0) and fits(x, door, math.pi / 2) and fits(x, door, math.atan2(6.0, 2.0))
+        assert fits(x, door + 0.45, math.pi / 2) and not fits(x, door + 0.55, math.pi / 2)
+        assert fits(x, door + 2.45, 0.0) and not fits(x, door + 2.55, 0.0)
+        assert not fits(x, door + 10.0, 0.0)                    # in the wall
+    # and the straight SE(2) motion from start to goal collides (OMPL's own check, default resolution)
+    from ompl import base as ob
+
+    from ptr_ompl.adapters.spaces import state_writer
+    from ptr_ompl.robots import make_robot
+
+    box = make_robot(world, ["box", "6", "2"])
+    space = box.make_space()
+    si = ob.SpaceInformation(space)
+    si.setStateValidityChecker(box.make_state_test())
+    si.setup()
+    a, b, write = si.allocState(), si.allocState(), state_writer(space)
+    start, goal = box.start_goal()
+    write(a, start)
+    write(b, goal)
+    assert si.isValid(a) and si.isValid(b) and not si.checkMotion(a, b)

@@ -5,7 +5,7 @@
 >>> bundled_map_names(images=True)
 ['floorplan', 'map1', 'map2', 'map3', 'map4', 'maze']
 >>> bundled_map_names(robots=True)
-['map1', 'map2', 'map3', 'map4', 'workcell']
+['doors', 'map1', 'map2', 'map3', 'map4', 'workcell']
 >>> load_map("map3").name
 'map3'
 """
@@ -27,10 +27,11 @@ __all__ = ["BUNDLED_DIR", "IMAGE_MAP_SUFFIXES", "ROBOT_MAPS", "bundled_dir", "bu
 BUNDLED_DIR = "bundled_maps"
 # load_map hands these to maps.images
 IMAGE_MAP_SUFFIXES = (".yaml", ".yml", ".pgm", ".ppm", ".png")
-# Bundled maps drawn for robots other than a point (maps/workcell.json: the planar arm of ``--robot arm N``).
+# Bundled maps drawn for robots other than a point (maps/workcell.json: the planar arm of ``--robot arm N``;
+# maps/doors.json: the 6 x 2 box of ``--robot box 6 2`` through two narrow doors).
 # load_map finds them by name; bundled_map_names lists them only with robots=True, so the defaults of the
 # bench, the calibration and the studies (the paper's four maps) stay as they were.
-ROBOT_MAPS = ("workcell",)
+ROBOT_MAPS = ("doors", "workcell")
 
 
 def bundled_dir() -> Path:
@@ -46,7 +47,7 @@ def bundled_map_names(images: bool = False, robots: bool = False) -> list[str]:
 
     With ``images=True`` also the image maps of ``maps/images/`` (a maze and a floor plan, loaded from
     their ROS YAML through the JSON files beside them); with ``robots=True`` also the maps of
-    ``ROBOT_MAPS``, drawn for a robot that is not a point (``workcell``: the planar arm).
+    ``ROBOT_MAPS``, drawn for a robot that is not a point (``workcell``: the planar arm; ``doors``: a box).
     """
     directory = bundled_dir()
     names = [p.stem for p in directory.glob("*.json")] if directory.is_dir() else []
