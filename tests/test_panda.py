@@ -156,3 +156,43 @@ def test_close_twice_is_harmless():
     scene.close()
     with pytest.raises(ptr_ompl.RobotError, match="the Panda scene is closed"):
         scene.is_valid(HOME)
+
+
+def test_the_divider_query_crosses_only_the_divider():
+    # issue 23's long tail on the arm: upper right to upper left compartment, same height, same depth
+    start_xyz, goal_xyz = QUERIES["divider"]
+    assert start_xyz[0] == goal_xyz[0] and start_xyz[2] == goal_xyz[2] and start_xyz[1] < 0 < goal_xyz[1]
+    with PandaScene(query="divider") as other:
+        assert other.kind == "panda query=divider"
+        start, goal = (np.array(q) for q in other.start_goal())
+        assert other.is_valid(start) and other.is_valid(goal)
+        for q, target in zip((start, goal), (start_xyz, goal_xyz)):
+            assert np.linalg.norm(other.ee_xyz([q])[0] - np.array(target)) < 0.005
+        line = [start + t * (goal - start) for t in np.linspace(0.0, 1.0, 101)]
+        blocked = [q for q in line if not other.is_valid(q)]
+        assert blocked, "the straight joint-space motion between the compartments is free"
+        # where it collides, the hand is at the divider (y = 0), in the shelf, not at a board or the table
+        hands = other.ee_xyz(blocked)
+        assert np.abs(hands[:, 1]).max() < 0.1 and all(
+            all("penetrates shelf" in hit for hit in other.collisions(q)) for q in blocked)
+
+
+@pytest.mark.parametrize("args, message", [
+    (["query=nowhere"], "query 'nowhere' is not one of"),
+    (["query="], "give query=NAME once, with a NAME"),
+    (["query=shelf", "query=divider"], "give query=NAME once"),
+    (["colour=red"], "unknown option 'colour'"),
+    (["a.urdf", "b.urdf"], "at most one URDF file"),
+])
+def test_the_command_lines_query_option_refuses_bad_words(args, message):
+    from ptr_ompl.robots import make_robot
+
+    with pytest.raises(ptr_ompl.PtrOmplError, match=message):
+        make_robot(None, ["panda", *args])
+
+
+def test_the_command_line_names_the_query_and_the_default_goes_unnamed():
+    from ptr_ompl.robots import make_robot
+
+    with make_robot(None, ["panda", "query=divider"]) as named, make_robot(None, ["panda", f"{PANDA}"]) as plain:
+        assert (named.kind, named.query, plain.kind, plain.query) == ("panda query=divider", "divider", "panda", "shelf")

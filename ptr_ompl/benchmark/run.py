@@ -395,9 +395,9 @@ def add_arguments(parser):
                         "OMPL's)")
     parser.add_argument("--robot", nargs="+", metavar=("KIND", "ARGS"), default=None,
                         help="plan for a robot: box W H (SE(2); W H alone is short for it), car dubins|reeds RADIUS "
-                        "(a car one map step long, turning radius in map units), arm N, panda [URDF], rod, chain N (OMPL's "
-                        "KinematicChainBenchmark); states checked exactly, motions "
-                        "by OMPL's discrete validator")
+                        "(a car one map step long, turning radius in map units), arm N, panda [URDF] [query=NAME], "
+                        "rod, chain N (OMPL's KinematicChainBenchmark); states checked exactly, motions by OMPL's "
+                        "discrete validator")
     parser.add_argument("--planner", metavar="NAME", default=None,
                         help="an ompl.geometric planner (default RRT; RRTConnect, PRM, KPIECE1, BITstar, ...)")
     parser.add_argument("--budget", nargs="*", type=int, metavar="MAX_CHECKS", default=None,

@@ -76,6 +76,9 @@ QUERIES = {
     # at x = 0.5), pointing in; a straight joint-space motion between the two collides
     "shelf": ((0.50, -0.20, 0.15), (0.50, 0.20, 0.45)),         # lower right -> upper left
     "shelf_top": ((0.50, 0.20, 0.15), (0.50, -0.20, 0.75)),     # lower left -> top right
+    # upper right -> upper left: across the divider only (issue 23's long tail on the arm; at the lower
+    # level, z = 0.15, the straight joint-space motion between the IK solutions is free)
+    "divider": ((0.50, -0.20, 0.45), (0.50, 0.20, 0.45)),
 }
 DEFAULT_QUERY = "shelf"
 
@@ -150,6 +153,8 @@ class PandaScene(RobotScene):
         self.urdf = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf" if urdf is None else Path(urdf)
         _check_urdf(self.urdf)
         self.query = query
+        # how the command line names it (registry.make_panda's grammar); the default query goes unnamed
+        self.kind = "panda" if query == DEFAULT_QUERY else f"panda query={query}"
         self.resolution = float(resolution)
         self._pb = pb
         self._client = pb.connect(pb.DIRECT)

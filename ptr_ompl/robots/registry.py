@@ -24,19 +24,39 @@ ROBOT_KINDS: dict[str, Callable[..., RobotScene]] = {
     # ---- more kinds go here, with their import at the top
 }
 # how each kind is called, for error messages and --help
-ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N", "panda": "panda [URDF]",
-               "rod": "rod", "chain": "chain N"}
+ROBOT_USAGE = {"box": "box W H", "car": "car dubins|reeds RADIUS", "arm": "arm N",
+               "panda": "panda [URDF] [query=NAME]", "rod": "rod", "chain": "chain N"}
 # kinds that bring their own world: --maps does not apply, the factory gets world None
 MAPLESS_KINDS = frozenset({"panda", "rod", "chain"})
 
 
 def make_panda(args: Sequence[str]) -> RobotScene:
-    """``panda [URDF]``: the Franka Panda before a table and a shelf (:mod:`.panda`; the ``arm`` extra)."""
-    if len(args) > 1:
-        raise ParameterError(f"--robot panda takes at most one argument, a URDF file; got {' '.join(args)!r}")
+    """``panda [URDF] [query=NAME]``: the Franka Panda before a table and a shelf (:mod:`.panda`; the ``arm`` extra).
+
+    ``query=NAME`` picks where the hand starts and ends (a name of ``panda.QUERIES``; default ``shelf``).
+    A word ``KEY=VALUE`` whose key is a plain name is an option (``query`` the only one); any other
+    word is the URDF file, so a path with ``=`` in it still names one.
+    """
+    urdf: list[str] = []
+    query: str | None = None
+    for word in map(str, args):
+        key, sep, value = word.partition("=")
+        if not (sep and key.isidentifier()):
+            urdf.append(word)
+        elif key != "query":
+            raise ParameterError(f"--robot {ROBOT_USAGE['panda']}: unknown option {key!r} in {word!r}; "
+                                 "the Panda's one option is query=NAME")
+        elif query is not None or not value:
+            raise ParameterError(f"--robot {ROBOT_USAGE['panda']}: {word!r}: give query=NAME once, with a NAME")
+        else:
+            query = value
+    if len(urdf) > 1:
+        raise ParameterError(f"--robot panda takes at most one URDF file and query=NAME; got {' '.join(args)!r}")
     from .panda import PandaScene      # loads pybullet: RobotError naming the extra when it is missing
 
-    return PandaScene(args[0] if args else None)
+    if query is None:
+        return PandaScene(urdf[0] if urdf else None)
+    return PandaScene(urdf[0] if urdf else None, query=query)
 
 
 def make_rod(args: Sequence[str]) -> RobotScene:
