@@ -13,13 +13,11 @@ from __future__ import annotations
 import warnings
 
 from ompl import base as ob
-from ompl import geometric as og
 
-from ..adapters import state_key
+from ..adapters import CheckingCore, state_key
 from ..algorithms import DropInCounts
-from ..algorithms.dropin_walker import DropInStats
 from ..algorithms.options import check_int
-from ..algorithms.taut_dropin import taut_dropin
+from ..algorithms.taut_dropin import METRIC, NONMETRIC, taut_dropin
 from ..errors import ParameterError, PathError, StateSpaceError
 from .base import PathPostProcessor, register_post_processor
 
@@ -29,7 +27,7 @@ __all__ = ["TautDropIn"]
 # space.interpolate(s1, s2, mid / nd) in the same bisection queue (OMPL 2.0.1's DiscreteMotionValidator,
 # bound as the bare MotionValidator, and the Dubins and Reeds-Shepp validators that si.setup() installs
 # for those spaces: their interpolate with a cached path is the same computation). Any other validator
-# gets si.checkMotion on every motion accepted: counted in DropInStats.validator_motions; its validity
+# gets si.checkMotion on every motion accepted: counted in DropInCounts.validator_motions; its validity
 # calls happen inside OMPL and are not in phase_calls.
 _REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
 
@@ -46,10 +44,10 @@ class TautDropIn(PathPostProcessor):
     (``space_traits(si).metric``: not Dubins), until its line lies half a
     validator step farther from the blocked state (the checker's samples can
     miss an obstacle corner that a tight motion clips); where it is not, the
-    corner cuts and the jumps' bisection are off too (``NONMETRIC_*``). It never returns a
-    longer path and keeps the start and goal states' values exactly. It
-    always goes through ``si``, also on a polygon map (it ignores the polygon
-    fast path).
+    corner cuts and the jumps' bisection are off too (the ``NONMETRIC``
+    schedule). It never returns a longer path and keeps the start and goal
+    states' values exactly. It always goes through ``si``, also on a polygon
+    map (it ignores the polygon fast path).
 
     Input: every state is tested (a colliding state raises
     :class:`~ptr_ompl.errors.PathError`); input motions are tested only as
@@ -62,17 +60,20 @@ class TautDropIn(PathPostProcessor):
     safety against speed: every motion accepted is also walked on ``recheck``
     times the validator's states (``recheck=10`` tests what OMPL's re-check at
     a tenth of the resolution tests, at up to ten times the calls of each
-    accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its deprecated name) and ``max_time``
-    (seconds): when a budget runs out the search stops, the pieces not yet
-    tested are tested, and the best valid path so far is returned. The rules'
-    constants are ``ptr_ompl.algorithms.taut_dropin``'s (``MARGIN``,
-    ``STANDOFF``, ...). ``dropin_stats`` holds the calls, motion tests, cache
-    hits, sweeps and cuts of the last call.
+    accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its
+    deprecated name) and ``max_time`` (seconds): when a budget runs out the
+    search stops, the pieces not yet tested are tested, and the best valid
+    path so far is returned. The rules'
+    numbers are the schedule's (``ptr_ompl.algorithms.taut_dropin.METRIC``, or
+    ``NONMETRIC`` where the space is no metric space). ``last_stats`` holds the
+    validity calls and motion tests of the last call, its ``extras`` the
+    cache hits, sweeps, cuts and the calls per phase.
     """
 
     name = "TautDropIn"
-    exact_route = False          # every test goes through si.isValid, also on a polygon map
     budgets = ("max_calls", "max_time")
+    exact_route = False          # every test goes through si.isValid, also on a polygon map
+    checks_own_input = True      # the input's states and kept motions are tested as the work goes
 
     def __init__(self, si: ob.SpaceInformation, *, clearance: float = 0.0, check_input: bool = True,
                  max_calls: int | None = None, max_time: float | None = None, recheck: int = 1,
@@ -90,14 +91,17 @@ class TautDropIn(PathPostProcessor):
             max_calls = max_checks
         self.max_calls, self.max_time = self._set_budgets(max_calls, max_time)
         self.recheck = check_int(recheck, "recheck", 1)        # 1: the validator's own states only
-        self.dropin_stats = DropInStats()
 
-    def _run(self, core, path):
-        data = core.read_input(path)
-        stats, n = core.stats, data.n
-        stats.length_before = data.length
+    @property
+    def dropin_stats(self) -> DropInCounts | None:
+        """Deprecated (0.2): the last call's ``last_stats.extras``."""
+        warnings.warn("TautDropIn.dropin_stats is deprecated: use last_stats (validity_calls, checks) and "
+                      "last_stats.extras (the DropInCounts)", DeprecationWarning, stacklevel=2)
+        return self.last_stats.extras
+
+    def shorten_states(self, core: CheckingCore, states: list) -> list:
+        """Steps 1-5 of :mod:`ptr_ompl.algorithms.taut_dropin` on the path's states, through ``si`` only."""
         si = self.si
-        states = [si.cloneState(s) for s in data.states]    # owned copies: no views into the path
         space = si.getStateSpace()
 
         def interpolate(a, b, t):              # a state the algorithm may keep (in the path): owned
@@ -111,38 +115,20 @@ class TautDropIn(PathPostProcessor):
             space.interpolate(a, b, t, scratch)
             return scratch
 
-        dstats = DropInStats()
-        self.dropin_stats = dstats
-        if n == 2:
-            for i, s in enumerate(states):
-                if not si.isValid(s):
-                    raise PathError(f"state {i} of the input path is invalid")
-            return False
         # OMPL's DiscreteMotionValidator (the default) is reproduced state for state; any other motion
-        # validator (exact, user-written) also has the last word on every motion accepted.
+        # validator (exact, user-written) also has the last word on every motion accepted. Read at each
+        # call: the user may have swapped it since this post-processor was built.
         custom = type(si.getMotionValidator()) not in _REPRODUCED
+        # the one rule that depends on the space (read once by the base class): the standoff's distances
+        # to a line and the dearer steps need a metric
+        schedule = METRIC if self.traits.metric else NONMETRIC
         try:
-            out = taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
-                              key=state_key(si), max_checks=self.max_calls, max_time=self.max_time,
-                              # the one rule that depends on the space (read once by the base class): the
-                              # standoff's distances to a line and the dearer steps need a metric
-                              safety=self.recheck, metric=self.traits.metric, stats=dstats,
-                              check_motion=si.checkMotion if custom else None, probe=probe)
+            return taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
+                               schedule=schedule, recheck=self.recheck, key=state_key(si),
+                               budget=core.budget, stats=core.stats,
+                               check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
-        stats.checks = dstats.motions
-        stats.validity_calls = dstats.calls
-        stats.passes = dstats.sweeps
-        stats.stopped = dstats.stopped and ("max_calls" if dstats.stopped == "max_checks" else dstats.stopped)
-        stats.extras = DropInCounts(phase_calls=dict(dstats.phase_calls), blocked=dstats.blocked,
-                                    cache_hits=dstats.cache_hits, sweeps=dstats.sweeps, cuts=dstats.cuts,
-                                    fallback=dstats.fallback, validator_motions=dstats.validator_motions)
-        if len(out) == len(states) and all(a is b for a, b in zip(out, states)):
-            return False
-        new_path = og.PathGeometric(si, list(out))
-        del out, states
-        path.assign(new_path)
-        return True
 
 
 register_post_processor("TautDropIn", TautDropIn)
