@@ -9,6 +9,7 @@ from ompl import base as ob
 
 from ptr_ompl.adapters.spaces import state_writer
 from ptr_ompl.benchmark import run_benchmark
+from ptr_ompl.benchmark.records import PathRecord
 from ptr_ompl.errors import ParameterError
 from ptr_ompl.robots import make_robot, registry
 from ptr_ompl.robots.kinematic_chain import (
@@ -183,10 +184,10 @@ def test_the_bench_runs_the_chain_and_records_every_method():
                            time_limit=60.0)
     assert result["config"]["robot"] == "chain 10" and list(result["maps"]) == ["chain"]
     run = result["maps"]["chain"]["runs"][0]
-    assert run["solved"]
+    assert run.solved
     for name in methods:
-        record = run["methods"][name]
-        assert "error" not in record, record
-        assert record["valid_own"] and record["validity_calls"] > 0
-        assert record["length"] <= run["RRT"]["length"] + 1e-9
-        assert record["collides_10x"] in (True, False)
+        record = run.methods[name]
+        assert isinstance(record, PathRecord), record
+        assert record.valid_own and record.validity_calls > 0
+        assert record.length <= run.raw.length + 1e-9
+        assert record.collides_10x in (True, False)
