@@ -92,8 +92,8 @@ def shorten(scene, counter, ss, raw_calls, raw_seconds):
     rows = [("planner", raw.length(), raw_calls, raw_seconds, valid_at(fine, raw))]
     methods = {
         "OMPL simplifyMax": lambda p: og.PathSimplifier(si).simplifyMax(p),
-        "ptr_ompl PTR": lambda p: ptr_ompl.PostTriangularRewiring(si).rewire(p),
-        "ptr_ompl TautDropIn": lambda p: ptr_ompl.TautDropIn(si).rewire(p),
+        "ptr_ompl PTR": lambda p: ptr_ompl.PostTriangularRewiring(si).shorten(p),
+        "ptr_ompl TautDropIn": lambda p: ptr_ompl.TautDropIn(si).shorten(p),
     }
     for name, run in methods.items():
         path = og.PathGeometric(raw)

@@ -58,7 +58,7 @@ def plan_and_shorten(title, ss, time_limit, planner_range):
     si = ss.getSpaceInformation()
     before_length, before_states = path.length(), path.getStateCount()
 
-    ptr_ompl.PostTriangularRewiring(si).rewire(path)  # PTR (2 of 2)
+    ptr_ompl.PostTriangularRewiring(si).shorten(path)  # PTR (2 of 2)
 
     valid = path.check()
     print(f"  before PTR: length {before_length:.4f}, {before_states} states")

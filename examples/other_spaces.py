@@ -208,7 +208,7 @@ def plan_and_shorten(title, ss, time_limit, planner_range, *, validator=None, sh
     before_length, before_states = path.length(), path.getStateCount()
     calls_before = validator.calls if validator is not None else 0
     ptr = ptr_ompl.PostTriangularRewiring(si)
-    ptr.rewire(path)
+    ptr.shorten(path)
     calls_during = validator.calls - calls_before if validator is not None else 0
     stats = ptr.last_stats
     valid = path.check()

@@ -84,8 +84,8 @@ def shorten(env, ss):
     rows = [("RRT", None, 1000.0 * ss.getLastPlanComputationTime(), raw.length(), raw.getStateCount(), raw.check())]
     methods = {
         "OMPL simplifyMax": lambda p: og.PathSimplifier(si).simplifyMax(p),
-        "ptr_ompl PTR": lambda p: ptr_ompl.PostTriangularRewiring(si).rewire(p),
-        "ptr_ompl TautDropIn": lambda p: ptr_ompl.TautDropIn(si).rewire(p),  # ptr_ompl (2 of 2)
+        "ptr_ompl PTR": lambda p: ptr_ompl.PostTriangularRewiring(si).shorten(p),
+        "ptr_ompl TautDropIn": lambda p: ptr_ompl.TautDropIn(si).shorten(p),  # ptr_ompl (2 of 2)
     }
     for name, run in methods.items():
         path = og.PathGeometric(raw)

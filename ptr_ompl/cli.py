@@ -65,7 +65,7 @@ def _run_demo(args):
     path = ss.getSolutionPath()
     rrt_length, rrt_states = path.length(), path.getStateCount()
     ptr = PostTriangularRewiring(si)
-    ptr.rewire(path)
+    ptr.shorten(path)
     print(f"{world.name} (seed {args.seed}): RRT {rrt_length:.1f} {unit}, {rrt_states} states -> "
           f"PTR {path.length():.1f} {unit}, {path.getStateCount()} states "
           f"({100.0 * path.length() / rrt_length:.1f}% of RRT; {ptr.last_stats.passes} passes, "

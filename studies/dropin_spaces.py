@@ -192,7 +192,7 @@ def _measure(method, space, free, resolution, raw, fine, seed, repeats):
             og.PathSimplifier(si).simplifyMax(path)
         else:
             processor = TautDropIn(si)
-            processor.rewire(path)
+            processor.shorten(path)
             stats = processor.last_stats.extras
         elapsed = time.process_time() - t
         if best is None:

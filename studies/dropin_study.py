@@ -54,7 +54,7 @@ def _run_method(si, path, method):
             key, _, value = item.partition("=")
             kwargs[key] = None if value == "None" else (float(value) if "." in value else int(value))
         processor = POST_PROCESSORS[name](si, **kwargs)
-        processor.rewire(path)
+        processor.shorten(path)
         return processor.last_stats.extras             # TautDropIn's DropInCounts, else None
 
 

@@ -119,7 +119,7 @@ def _run_method(name, path, si, plain_si):
     else:
         processor = _post_processor(name.removesuffix("@si"))(si)
         start = time.perf_counter()
-        processor.rewire(copy)
+        processor.shorten(copy)
         seconds = time.perf_counter() - start
         checks = processor.last_stats.checks + processor.last_stats.input_checks
     return copy, seconds, checks

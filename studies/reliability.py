@@ -82,7 +82,7 @@ def _space_information(world, validator):
 
 def _simplify(si, path, method):
     if method == "PTR":
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
         return
     simplifier = og.PathSimplifier(si)
     if method == "ropeShortcutPath":
@@ -186,7 +186,7 @@ def _plan_and_rewire(world, time_limit):
     if not ss.haveExactSolutionPath():
         return False
     path = ss.getSolutionPath()
-    PostTriangularRewiring(si).rewire(path)
+    PostTriangularRewiring(si).shorten(path)
     if not world.path_free(path_to_array(path)):
         raise AssertionError(f"PTR returned a colliding path on {world.name}")
     return True

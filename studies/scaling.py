@@ -71,7 +71,7 @@ def _time_rewire(si, xy):
     path = path_from_array(si, xy)
     ptr = PostTriangularRewiring(si)
     start = time.perf_counter()
-    ptr.rewire(path)
+    ptr.shorten(path)
     seconds = time.perf_counter() - start
     return ptr.last_stats, seconds, path.getStateCount()
 

@@ -56,7 +56,7 @@ def _run_method(si, path, method):
         return
     from ptr_ompl.postprocessors import POST_PROCESSORS
 
-    POST_PROCESSORS[method](si).rewire(path)
+    POST_PROCESSORS[method](si).shorten(path)
 
 
 def _plan(scene, planner, trial_seed, resolution, time_limit):

@@ -53,12 +53,14 @@ def test_simplify_result_moved_in_the_subpackages_too():
             assert getattr(importlib.import_module(module), "SimplifyResult") is ptr_ompl.Stats
 
 
-def test_rewire_is_shorten():
+def test_rewire_is_the_deprecated_name_of_shorten():
     world = ptr_ompl.PolygonMap(100, 100, [[(40, 40), (60, 40), (60, 60), (40, 60)]], start=(10, 50), goal=(90, 50))
     ss = world.simple_setup()
     si = ss.getSpaceInformation()
     points = [(10, 50), (30, 20), (50, 10), (70, 20), (90, 50)]
     a, b = ptr_ompl.path_from_array(si, points), ptr_ompl.path_from_array(si, points)
     ptr, other = ptr_ompl.PostTriangularRewiring(si), ptr_ompl.PostTriangularRewiring(si)
-    assert ptr.shorten(a) is other.rewire(b) is True
+    with pytest.warns(DeprecationWarning, match=r"rewire\(path\) is deprecated: call shorten\(path\)"):
+        old = other.rewire(b)
+    assert ptr.shorten(a) is old is True
     assert ptr_ompl.path_to_array(a).tolist() == ptr_ompl.path_to_array(b).tolist()

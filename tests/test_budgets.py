@@ -170,7 +170,7 @@ def process(checker, name, xy, **options):
     path = path_from_array(si, xy)
     processor = POST_PROCESSORS[name](si, **options)
     before = setup.validator.checks if checker == "si" else None
-    processor.rewire(path)
+    processor.shorten(path)
     counted = setup.validator.checks - before if checker == "si" else None
     assert setup.valid_own(path)                 # valid under the checker it was given
     return path_to_array(path), processor, counted

@@ -95,7 +95,7 @@ def check_result(si, path, processor=None):
     counter = CountingValidityChecker(si, original.isValid)
     si.setStateValidityChecker(counter)
     try:
-        processor.rewire(path)
+        processor.shorten(path)
     finally:
         si.setStateValidityChecker(original)
     xy0 = path_to_array(before)
@@ -396,7 +396,7 @@ def test_register_and_always_through_si():
 def test_dropin_stats_is_a_deprecated_name_of_the_extras():
     si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0, lambda s: not (4.0 < s[0] < 6.0 and s[1] < 8.0))
     processor = TautDropIn(si)
-    processor.rewire(path_from_array(si, [(1.0, 1.0), (1.0, 9.0), (9.0, 9.0), (9.0, 1.0)]))
+    processor.shorten(path_from_array(si, [(1.0, 1.0), (1.0, 9.0), (9.0, 9.0), (9.0, 1.0)]))
     with pytest.warns(DeprecationWarning, match="last_stats"):
         extras = processor.dropin_stats
     assert extras is processor.last_stats.extras and extras.cache_hits > 0
@@ -412,7 +412,7 @@ def test_budgets_stop_early_and_stay_valid(budget):
     path = path_from_array(si, path_to_array(path))
     full = og.PathGeometric(path)
     unlimited = TautDropIn(si)
-    unlimited.rewire(full)
+    unlimited.shorten(full)
     processor = TautDropIn(si, **budget)
     check_result(si, path, processor)
     assert processor.last_stats.stopped in ("max_calls", "max_time")
@@ -424,7 +424,7 @@ def test_colliding_input_state_raises():
     si = discrete_space_information(world, 0.01)
     path = path_from_array(si, [(10, 50), (50, 50), (90, 50)])
     with pytest.raises(PathError):
-        TautDropIn(si).rewire(path)
+        TautDropIn(si).shorten(path)
 
 
 def test_colliding_input_segment_jumped_over_or_raised():
@@ -433,14 +433,14 @@ def test_colliding_input_segment_jumped_over_or_raised():
     si = discrete_space_information(world, 0.01)
     path = path_from_array(si, [(10, 50), (30, 80), (60, 50), (90, 50)])
     before = og.PathGeometric(path)
-    TautDropIn(si).rewire(path)                  # (10, 50) -> (60, 50) is free: the collision is jumped over
+    TautDropIn(si).shorten(path)                  # (10, 50) -> (60, 50) is free: the collision is jumped over
     assert path_valid(si, path) and path.length() < before.length()
     # a full-height wall: every way from start to goal crosses it, so the colliding segment is needed
     wall = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 100), (45, 100)]], (10, 50), (90, 50))
     si = discrete_space_information(wall, 0.01)
     path = path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)])
     with pytest.raises(PathError):
-        TautDropIn(si).rewire(path)
+        TautDropIn(si).shorten(path)
 
 
 # -- raster mazes with a pixel checker (as OMPL's Point2DPlanning.py) -----------------------------------------
@@ -518,7 +518,7 @@ def test_se2_box_footprint(seed):
     last = before.getState(before.getStateCount() - 1)
     last = (last.getX(), last.getY(), last.getYaw())
     processor = TautDropIn(si)
-    processor.rewire(path)
+    processor.shorten(path)
     assert path_valid(si, path)
     assert path.length() <= before.length() + 1e-9
     s0, s1 = path.getState(0), path.getState(path.getStateCount() - 1)
@@ -556,7 +556,7 @@ def test_ptr_lazy_validation_same_result_fewer_calls():
                                         lambda i, j: si.checkMotion(states[i], states[j]))
     del states
     ptr = PostTriangularRewiring(si)
-    ptr.rewire(path)
+    ptr.shorten(path)
     assert np.array_equal(path_to_array(path), xy[expected])       # exactly Algorithms 1-2
     assert ptr.last_stats.input_checks <= path.getStateCount() - 1
     assert path_valid(si, path)
@@ -569,16 +569,16 @@ def test_ptr_lazy_validation_colliding_inputs():
     si = discrete_space_information(world, 0.01)
     # a colliding state raises
     with pytest.raises(PathError):
-        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 50), (20, 65), (90, 50)]))
+        PostTriangularRewiring(si).shorten(path_from_array(si, [(10, 50), (20, 65), (90, 50)]))
     # a colliding segment that a shortcut replaces is dropped: the result is valid
     path = path_from_array(si, [(10, 50), (30, 80), (60, 50), (90, 50)])
-    PostTriangularRewiring(si).rewire(path)
+    PostTriangularRewiring(si).shorten(path)
     assert path_valid(si, path)
     # a colliding segment the output keeps raises
     wall = PolygonMap(100, 100, [[(45, 0), (55, 0), (55, 100), (45, 100)]], (10, 50), (90, 50))
     si = discrete_space_information(wall, 0.01)
     with pytest.raises(PathError):
-        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)]))
+        PostTriangularRewiring(si).shorten(path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)]))
 
 
 # -- the OMPL class's keywords and the spaces' own rules (issue 16, points 5 and 7) ---------------------------
@@ -642,7 +642,7 @@ def test_car_spaces_walk_their_own_validators_states(kind):
     before = og.PathGeometric(path)
     processor = TautDropIn(si)
     calls[0] = 0
-    changed = processor.rewire(path)
+    changed = processor.shorten(path)
     stats = processor.last_stats
     assert stats.extras.validator_motions == 0
     assert calls[0] == stats.validity_calls == sum(stats.extras.phase_calls.values())

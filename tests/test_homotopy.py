@@ -310,10 +310,10 @@ def test_rewire_in_place_reports_change_and_stats():
     si = w.simple_setup().getSpaceInformation()
     path = path_from_array(si, [(10, 50), (30, 90), (70, 90), (90, 50)])
     post = HomotopicShortestPath(si)
-    assert post.rewire(path) is True
+    assert post.shorten(path) is True
     assert path_to_array(path).tolist() == [[10, 50], [40, 60], [60, 60], [90, 50]]
     assert (post.last_stats.removed, post.last_stats.inserted, post.last_stats.checks) == (2, 2, 0)
-    assert post.rewire(path) is False
+    assert post.shorten(path) is False
     assert (post.last_stats.removed, post.last_stats.inserted) == (0, 0)
 
 
@@ -329,7 +329,7 @@ def test_rrt_paths_on_a_bundled_map_become_valid_taut_strings():
         assert ss.solve(5.0) and ss.haveExactSolutionPath()
         path = ss.getSolutionPath()
         before = path_to_array(path)
-        HomotopicShortestPath(si).rewire(path)
+        HomotopicShortestPath(si).shorten(path)
         after = path_to_array(path)
         assert w.path_free(after)
         assert after[0].tolist() == before[0].tolist() and after[-1].tolist() == before[-1].tolist()
@@ -360,4 +360,4 @@ def test_refuses_a_colliding_path():
     si = w.simple_setup().getSpaceInformation()
     path = path_from_array(si, [(10, 50), (30, 50), (70, 50), (90, 50)])
     with pytest.raises(PathError, match="segment 1"):
-        HomotopicShortestPath(si).rewire(path)
+        HomotopicShortestPath(si).shorten(path)

@@ -883,12 +883,12 @@ def test_path(case):
     ptr = PostTriangularRewiring(si, **case.extra)
     if case.error is not None:
         with pytest.raises(case.error) as info:
-            ptr.rewire(path)
+            ptr.shorten(path)
         for fragment in case.fragments:
             assert fragment in str(info.value), f"{fragment!r} not in {info.value}"
         return
     before = path_to_array(path)
-    changed = ptr.rewire(path)
+    changed = ptr.shorten(path)
     after = path_to_array(path)
     assert case.accepted(before, after, changed)
     if case.extra.get("check_input", True):
@@ -903,9 +903,9 @@ def test_generic_space_colliding_path_is_refused():
     si.setStateValidityChecker(lambda s: not (40 < s[0] < 60 and 40 < s[1] < 60))
     si.setup()
     with pytest.raises(PathError, match="motion 0 -> 1 of the input path is invalid"):
-        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 10), (90, 90), (95, 95)]))
+        PostTriangularRewiring(si).shorten(path_from_array(si, [(10, 10), (90, 90), (95, 95)]))
     with pytest.raises(PathError, match="state 1 of the input path is invalid"):
-        PostTriangularRewiring(si).rewire(path_from_array(si, [(10, 10), (50, 50), (95, 95)]))
+        PostTriangularRewiring(si).shorten(path_from_array(si, [(10, 10), (50, 50), (95, 95)]))
 
 
 OPTION_CASES = [

@@ -139,7 +139,7 @@ def test_rrt_on_an_image_map_and_every_post_processor_stays_exactly_valid(tmp_pa
     si = ss.getSpaceInformation()
     for name, cls in POST_PROCESSORS.items():
         path = og.PathGeometric(ss.getSolutionPath())
-        cls(si).rewire(path)
+        cls(si).shorten(path)
         assert world.path_free(path_to_array(path)), name
     simplifier = og.PathSimplifier(si)
     for name, run in (("reduceVertices", simplifier.reduceVertices),

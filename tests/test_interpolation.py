@@ -415,7 +415,7 @@ def test_through_ompl_on_generated_worlds(case, seed):
     for before in inputs:
         for cls in PROCESSORS:
             path = path_from_array(si, before)
-            changed = cls(si).rewire(path)
+            changed = cls(si).shorten(path)
             after = _check_processed(world, before, path)
             assert changed == (after.shape != before.shape or not np.array_equal(after, before))
 
@@ -428,14 +428,14 @@ def test_rrt_paths_on_a_polygon_map(cls, seed):
     path = ss.getSolutionPath()
     before = path_to_array(path)
     processor = cls(si)
-    assert processor.rewire(path) is True
+    assert processor.shorten(path) is True
     after = path_to_array(path)
     assert MAZE.path_free(after)
     assert polyline_length(after) < polyline_length(before)
     assert tuple(after[0]) == tuple(before[0]) and tuple(after[-1]) == tuple(before[-1])
     assert processor.last_stats.checks > 0
     again = og.PathGeometric(path)
-    cls(si).rewire(again)
+    cls(si).shorten(again)
     assert polyline_length(path_to_array(again)) <= polyline_length(after) * (1 + 1e-12)
 
 
@@ -451,7 +451,7 @@ def test_clearance_is_kept(cls):
     assert MAZE.segments_free(xy[:-1], xy[1:], eps).all()
     si = MAZE.simple_setup().getSpaceInformation()
     path = path_from_array(si, xy)
-    assert cls(si, clearance=eps).rewire(path) is True
+    assert cls(si, clearance=eps).shorten(path) is True
     after = path_to_array(path)
     assert MAZE.segments_free(after[:-1], after[1:], eps).all()
     assert not MAZE.segments_free(after[:-1], after[1:], eps + 0.5).all()   # it did pull in to the walls
@@ -462,7 +462,7 @@ def test_a_two_state_path_is_left_alone(cls):
     ss = MAZE.simple_setup()
     si = ss.getSpaceInformation()
     path = path_from_array(si, [(10.0, 10.0), (30.0, 10.0)])
-    assert cls(si).rewire(path) is False
+    assert cls(si).shorten(path) is False
     assert path.getStateCount() == 2
 
 
@@ -508,7 +508,7 @@ def test_a_non_polygon_space_works_through_si(cls):
     processor = cls(si)
     with pytest.raises(StateSpaceError):
         cls(si, clearance=1.0)
-    assert processor.rewire(path) is True
+    assert processor.shorten(path) is True
     after = check_through_si(si, before, path)
     # the shortest way over the ball: tangents from the end points plus the arc between them
     d = 4.0
@@ -527,7 +527,7 @@ def test_dense_jumps_through_si():
     rows = [(1.0, 5.0, 5.0), (2.0, 5.0, 9.5), (5.0, 5.0, 9.9), (8.0, 5.0, 9.5), (9.0, 5.0, 5.0)]
     path = states_of(si, rows)
     before = path.length()
-    assert VertexPulling(si, window=2, dense_points=16, dense_pairs=50).rewire(path) is True
+    assert VertexPulling(si, window=2, dense_points=16, dense_pairs=50).shorten(path) is True
     check_through_si(si, before, path)
     states = path.getStates()
     assert [states[0][i] for i in range(3)] == list(rows[0])
@@ -545,7 +545,7 @@ def test_se2_space_through_si():
         state.setYaw(yaw)
         path.append(state)
     before = path.length()
-    assert VertexPulling(si).rewire(path) is True
+    assert VertexPulling(si).shorten(path) is True
     check_through_si(si, before, path)
     assert path.length() < before
     first, last = path.getState(0), path.getState(path.getStateCount() - 1)
@@ -598,5 +598,5 @@ def test_bidirectional_passes_differ_from_forward_passes_as_derived():
 def test_the_ompl_classes_run_the_passes_as_derived(cls, expected):
     si = PEBBLES.simple_setup().getSpaceInformation()
     path = path_from_array(si, ARC)
-    assert cls(si, **NO_INTERPOLATION).rewire(path) is True
+    assert cls(si, **NO_INTERPOLATION).shorten(path) is True
     assert path_to_array(path).tolist() == [list(ARC[i]) for i in expected]

@@ -97,7 +97,7 @@ def test_ompl_assertion_and_ptr_on_the_jagged_paths(which):
 
     # PTR to at least the same standard, on every single run (it is deterministic)
     path = og.PathGeometric(original)
-    assert PostTriangularRewiring(si).rewire(path)
+    assert PostTriangularRewiring(si).shorten(path)
     assert path.check()
     assert path.cost(obj).value() < cost
     states = [(s[0], s[1]) for s in path.getStates()]
@@ -127,7 +127,7 @@ def test_ptr_on_rrt_paths_for_the_100_queries():
         before = path.length()
         first, last = (path.getState(0)[0], path.getState(0)[1]), (path.getState(path.getStateCount() - 1)[0],
                                                                    path.getState(path.getStateCount() - 1)[1])
-        changed = PostTriangularRewiring(si).rewire(path)
+        changed = PostTriangularRewiring(si).shorten(path)
         assert path.check()
         assert path.length() <= before + 1e-12
         after_first = (path.getState(0)[0], path.getState(0)[1])

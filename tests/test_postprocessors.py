@@ -34,12 +34,12 @@ def test_rewires_in_place_and_reports_change():
     si = ss.getSpaceInformation()
     path = path_from_array(si, [(10, 10), (20, 15), (30, 30), (35, 70), (90, 90)])
     ptr = PostTriangularRewiring(si)
-    assert ptr.rewire(path) is True
+    assert ptr.shorten(path) is True
     # pass 1 deletes (20, 15) and (30, 30) (focus stays at the start), then 10,10 -> 90,90 is blocked
     assert path_to_array(path).tolist() == [[10, 10], [35, 70], [90, 90]]
     assert ptr.last_stats.passes == 2
     assert ptr.last_stats.removed == 5 - path.getStateCount()
-    assert ptr.rewire(path) is False          # a fixpoint
+    assert ptr.shorten(path) is False          # a fixpoint
     assert ptr.last_stats.removed == 0
 
 
@@ -47,7 +47,7 @@ def test_two_state_path_is_left_alone():
     world = square_world()
     si = world.simple_setup().getSpaceInformation()
     path = path_from_array(si, [(10, 10), (10, 90)])
-    assert PostTriangularRewiring(si).rewire(path) is False
+    assert PostTriangularRewiring(si).shorten(path) is False
     assert path_to_array(path).tolist() == [[10, 10], [10, 90]]
 
 
@@ -56,14 +56,14 @@ def test_empty_or_one_state_path_is_refused(points):
     si = square_world().simple_setup().getSpaceInformation()
     path = path_from_array(si, points)
     with pytest.raises(PathError, match=f"has {len(points)} state"):
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
 
 
 def test_colliding_input_is_refused_not_hidden():
     si = square_world().simple_setup().getSpaceInformation()
     path = path_from_array(si, [(10, 10), (30, 50), (70, 50), (90, 90)])   # segment 1 crosses the square
     with pytest.raises(PathError, match="segment 1 of the input path"):
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
     assert path.getStateCount() == 4
 
 
@@ -71,7 +71,7 @@ def test_nan_state_is_refused():
     si = square_world().simple_setup().getSpaceInformation()
     path = path_from_array(si, [(10, 10), (math.nan, 20), (90, 90)])
     with pytest.raises(PathError, match="state 1 .*NaN"):
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
 
 
 def test_path_from_another_space_is_refused():
@@ -85,7 +85,7 @@ def test_path_from_another_space_is_refused():
         state.setYaw(0.0)
         path.append(state)
     with pytest.raises(PathError, match="same SpaceInformation"):
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
 
 
 def test_clearance_is_refused_without_a_polygon_map():
@@ -103,10 +103,10 @@ def test_clearance_is_kept_by_new_segments():
     si = world.simple_setup().getSpaceInformation()
     pts = [(10, 50), (20, 62), (30, 66), (40, 67), (50, 67), (60, 66), (70, 62), (80, 50)]
     tight = path_from_array(si, pts)
-    PostTriangularRewiring(si).rewire(tight)
+    PostTriangularRewiring(si).shorten(tight)
     loose = path_from_array(si, pts)
     ptr = PostTriangularRewiring(si, clearance=6.0)
-    ptr.rewire(loose)
+    ptr.shorten(loose)
     xy = path_to_array(loose)
     new = [(a, b) for a, b in zip(xy[:-1], xy[1:])
            if not any(np.allclose(a, p) and np.allclose(b, q) for p, q in zip(pts[:-1], pts[1:]))]
@@ -122,7 +122,7 @@ def test_properties_on_generated_worlds(case):
     path = path_from_array(si, points)
     before = path.length()
     ptr = PostTriangularRewiring(si)
-    changed = ptr.rewire(path)
+    changed = ptr.shorten(path)
     xy = path_to_array(path)
     assert world.path_free(xy)                                    # valid under the exact check
     assert path.length() <= before + 1e-9                          # never longer
@@ -132,7 +132,7 @@ def test_properties_on_generated_worlds(case):
     assert positions == sorted(positions)                           # a subsequence of the input
     assert not any(world.segment_free(xy[i], xy[i + 2]) for i in range(len(xy) - 2))  # fixpoint
     assert changed == (len(xy) < len(points))
-    assert ptr.rewire(path) is False                                # a second call changes nothing
+    assert ptr.shorten(path) is False                                # a second call changes nothing
     # the vectorized polygon path gives exactly the pure algorithm's answer
     assert [tuple(p) for p in post_triangular_rewiring(rows, world.segment_free)] == [tuple(p) for p in xy]
     assert polyline_length(xy) == pytest.approx(path.length())
@@ -146,7 +146,7 @@ def test_generated_worlds_leave_ptr_more_than_two_points():
     for world, points in sample(worlds_with_paths(), SHARE_SAMPLE):
         si = world.simple_setup().getSpaceInformation()
         path = path_from_array(si, points)
-        PostTriangularRewiring(si).rewire(path)
+        PostTriangularRewiring(si).shorten(path)
         kept.append(path.getStateCount())
     nontrivial = sum(k > 2 for k in kept)
     assert nontrivial >= NONTRIVIAL_SHARE * len(kept), f"{nontrivial}/{len(kept)} results keep > 2 points"
@@ -172,7 +172,7 @@ def test_any_space_through_checkMotion():
         path.append(state)
     before = path.length()
     ptr = PostTriangularRewiring(si)
-    assert ptr.rewire(path) is True
+    assert ptr.shorten(path) is True
     assert path.length() < before and path.check()
     coords = [(s[0], s[1], s[2]) for s in path.getStates()]
     assert coords[0] == (1, 1, 1) and coords[-1] == (9, 9, 9)
@@ -193,7 +193,7 @@ def test_rrt_path_on_a_polygon_map():
     path = ss.getSolutionPath()
     raw = path_to_array(path)
     before = path.length()
-    assert PostTriangularRewiring(ss.getSpaceInformation()).rewire(path)
+    assert PostTriangularRewiring(ss.getSpaceInformation()).shorten(path)
     xy = path_to_array(path)
     assert path.length() < before and world.path_free(xy)
     assert tuple(xy[0]) == tuple(raw[0]) == (10, 10) and tuple(xy[-1]) == tuple(raw[-1]) == (190, 190)

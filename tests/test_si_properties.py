@@ -4,7 +4,7 @@ On generated worlds where something stands between start and goal, each
 post-processor that takes a generic ``si`` must return a path that is no
 longer than its input (in ``si.distance``), valid under the very checkers it
 was given (every state ``si.isValid``, every segment ``si.checkMotion``),
-with the start and goal states' values kept bit for bit, and ``rewire()``
+with the start and goal states' values kept bit for bit, and ``shorten()``
 must say whether the path changed; the same again on its own result (where
 "unchanged" answers come from). A post-processor that needs a polygon map
 must refuse such an ``si`` with :class:`~ptr_ompl.errors.StateSpaceError`.

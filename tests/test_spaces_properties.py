@@ -7,7 +7,7 @@ way, so that in most draws ``si.checkMotion(start, goal)`` is False
 valid path (every state ``si.isValid``, every motion ``si.checkMotion`` in
 the direction the path runs). On it, and again on its own result, every
 post-processor must return a path valid under that ``si``, no longer by
-``path.length()``, with the start and goal kept bit for bit, and ``rewire()``
+``path.length()``, with the start and goal kept bit for bit, and ``shorten()``
 must return whether the path changed (:func:`worlds.check_post_processor`).
 A post-processor may instead refuse the space with ``StateSpaceError`` if the
 message names a property the space truly lacks (``hasSymmetricDistance()``
@@ -415,5 +415,5 @@ def test_paths_of_another_space_are_refused(kind):
             except StateSpaceError:
                 continue                # a refusal of the space itself: test_every_post_processor judges it
             with pytest.raises(PathError, match="same SpaceInformation"):
-                processor.rewire(path)
+                processor.shorten(path)
             assert path.length() == length, f"{name} changed {label} before refusing it"

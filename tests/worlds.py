@@ -434,7 +434,7 @@ def check_post_processor(case, name):
     """Run ``name`` on a copy of the case's path, then on its own result, asserting the properties each time.
 
     The second call is where "nothing changed" answers come from (PTR's result
-    is a fixpoint), so ``rewire()``'s return value is tested both ways. A
+    is a fixpoint), so ``shorten()``'s return value is tested both ways. A
     post-processor may refuse the space (StateSpaceError, when built or in
     ``rewire`` before touching the path) if it names a property the space
     lacks (:func:`check_refusal`). Returns the first result's rows (None for
@@ -471,7 +471,7 @@ def check_rewire(case, name, processor, before):
     length = path.length()
     checks = case.validator.checks if case.validator is not None else None
     try:
-        changed = processor.rewire(path)
+        changed = processor.shorten(path)
     except StateSpaceError as error:
         check_refusal(case, name, error)
         untouched = path_rows(si, path)
@@ -495,7 +495,7 @@ def check_rewire(case, name, processor, before):
     assert after[0].tolist() == before[0].tolist(), f"{name} moved the start on {case.kind}"
     assert after[-1].tolist() == before[-1].tolist(), f"{name} moved the goal on {case.kind}"
     same = after.shape == before.shape and np.array_equal(after, before)
-    assert changed is (not same), (f"{name}.rewire() returned {changed} but the path "
+    assert changed is (not same), (f"{name}.shorten() returned {changed} but the path "
                                    f"{'did not change' if same else 'changed'} on {case.kind}")
     return after
 

@@ -136,5 +136,5 @@ def run_method(setup, path, name, *, step, rope_delta, simplify_time, budget=Non
         return time.perf_counter() - start, None
     processor = _post_processors()[name](setup.si, **(budget or {}))
     start = time.perf_counter()
-    processor.rewire(path)
+    processor.shorten(path)
     return time.perf_counter() - start, processor.last_stats

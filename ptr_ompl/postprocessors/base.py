@@ -151,7 +151,9 @@ class PathPostProcessor:
         return changed
 
     def rewire(self, path: og.PathGeometric) -> bool:
-        """The same as :meth:`shorten` (the paper's word; every method here shortens)."""
+        """Deprecated (0.2): the name of :meth:`shorten` in 0.1 (the paper's word; every method here shortens)."""
+        warnings.warn(f"{type(self).__name__}.rewire(path) is deprecated: call shorten(path), the same call",
+                      DeprecationWarning, stacklevel=2)
         return self.shorten(path)
 
     def _run(self, core: CheckingCore, path: og.PathGeometric) -> bool:

@@ -58,7 +58,7 @@ def test_fan_needs_n_minus_1_passes_and_meets_the_quadratic_bound(n):
     si = world.simple_setup().getSpaceInformation()
     path = path_from_array(si, xy)
     ptr = PostTriangularRewiring(si)
-    assert ptr.rewire(path)
+    assert ptr.shorten(path)
     assert path_to_array(path).tolist() == [list(points[0]), list(points[-1])]
     assert ptr.last_stats.passes == n - 1
 

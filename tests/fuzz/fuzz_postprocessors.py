@@ -198,7 +198,7 @@ def _check_case(case):
         return "refused options"
     path = foreign_path(case["space"], xy) if case["space"] in ("r3", "se2") else path_from_array(si, xy)
     try:
-        changed = processor.rewire(path)
+        changed = processor.shorten(path)
     except PtrOmplError:
         return "refused path"
     assert case["space"] not in ("r3", "se2"), "a foreign path was accepted"
@@ -222,7 +222,7 @@ def _check_case(case):
     if cls is PostTriangularRewiring:
         assert is_subsequence(after.tolist(), xy.tolist()), "PTR's result is not a subsequence"
         if case["check_input"]:
-            assert processor.rewire(path) is False, "PTR did not reach a fixpoint"
+            assert processor.shorten(path) is False, "PTR did not reach a fixpoint"
     return "processed"
 
 
