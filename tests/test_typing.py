@@ -1,4 +1,7 @@
-"""The public API is typed: every function, method and property reachable from ``ptr_ompl.__all__``.
+"""The public API is typed: every function, method and property reachable from ``ptr_ompl.__all__`` and
+from ``ptr_ompl.postprocessors.__all__`` (the home of ``PathPostProcessor`` and ``register_post_processor``
+since 0.2). Not walked yet: the pure functions of ``ptr_ompl.algorithms`` and ``Budget``, whose parameters
+are not annotated (midpoint_interpolation, pull_vertices, taut_dropin, ...).
 
 Annotations are strings (``from __future__ import annotations``), so the test also resolves them
 with ``typing.get_type_hints``: a misspelt name fails here, not only in mypy.
@@ -13,6 +16,10 @@ from ompl import base as ob
 from ompl import geometric as og
 
 import ptr_ompl
+import ptr_ompl.postprocessors
+
+# the top level first: a name it exports is walked under its top-level name
+MODULES = (ptr_ompl, ptr_ompl.postprocessors)
 
 # Annotations may name OMPL's modules by their usual aliases (maps import ``og`` only for type checking).
 NAMESPACE = {"ob": ob, "og": og}
@@ -22,10 +29,9 @@ def _public_callables():
     """(qualified name, function) for every public function, and every method and property of a public
     class that ptr_ompl defines (``__init__`` included; inherited ones from OMPL or ``Exception`` not)."""
     found = {}
-    for name in ptr_ompl.__all__:
-        obj = getattr(ptr_ompl, name)
+    for name, obj in ((name, getattr(module, name)) for module in MODULES for name in module.__all__):
         if inspect.isfunction(obj):
-            found[name] = obj
+            found.setdefault(name, obj)
         elif inspect.isclass(obj):
             for cls in obj.__mro__:
                 if not cls.__module__.startswith("ptr_ompl"):
