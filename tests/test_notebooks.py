@@ -29,6 +29,10 @@ def test_the_notebooks_are_there():
     assert EXPECTED <= {p.name for p in NOTEBOOKS}
 
 
+def notebook_writes_figure(path):
+    return "PTR_OMPL_FIGURE" in path.read_text(encoding="utf-8")
+
+
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
 def test_notebook_is_stored_without_outputs(path):
     notebook = nbformat.read(path, as_version=4)
@@ -40,11 +44,14 @@ def test_notebook_is_stored_without_outputs(path):
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.name)
-def test_notebook_runs_top_to_bottom(path):
+def test_notebook_runs_top_to_bottom(path, tmp_path, monkeypatch):
+    # a notebook that writes a figure for the docs writes it here instead (the kernel inherits the environment)
+    monkeypatch.setenv("PTR_OMPL_FIGURE", str(tmp_path / f"{path.stem}.png"))
     notebook = nbformat.read(path, as_version=4)
     client = nbclient.NotebookClient(notebook, timeout=CELL_TIMEOUT, kernel_name=KERNEL,
                                      resources={"metadata": {"path": str(path.parent)}})
     client.execute()          # raises CellExecutionError, with the cell and its traceback, if a cell fails
+    assert not (notebook_writes_figure(path) and not (tmp_path / f"{path.stem}.png").exists())
     code_cells = [cell for cell in notebook.cells if cell.cell_type == "code"]
     assert code_cells and all(cell.execution_count for cell in code_cells)
     for index, cell in enumerate(notebook.cells):

@@ -1,5 +1,7 @@
 """How the studies' tests import: ``studies`` from its folder, ``ptr_ompl`` as installed (conftest.py)."""
 
+import importlib.metadata
+import json
 import os
 import subprocess
 import sys
@@ -15,12 +17,23 @@ def on_sys_path(folder, path):
     return any(entry and Path(entry).resolve() == folder for entry in path)
 
 
+def editable_install_of(folder):
+    """True if ptr_ompl is installed in editable mode from ``folder`` (pip's direct_url.json says so)."""
+    try:
+        url = json.loads(importlib.metadata.distribution("ptr_ompl").read_text("direct_url.json") or "{}")
+    except importlib.metadata.PackageNotFoundError:
+        return False
+    return bool(url.get("dir_info", {}).get("editable")) and url.get("url") == folder.as_uri()
+
+
 def test_the_checkout_root_is_on_sys_path_only_where_the_environment_puts_it():
-    # in CI (no PYTHONPATH) ptr_ompl must come from the install; a developer's PYTHONPATH=$PWD is their own choice
+    # in CI (no PYTHONPATH) ptr_ompl must come from the install; a developer's PYTHONPATH=$PWD, or an
+    # editable install (pip install -e .) of this checkout, is their own choice
     assert [Path(p).resolve() for p in studies.__path__] == [REPO / "studies"]
     wanted = os.environ.get("PYTHONPATH", "").split(os.pathsep)
-    assert not on_sys_path(REPO, sys.path) or on_sys_path(REPO, wanted)
-    if not on_sys_path(REPO, wanted):
+    chosen = on_sys_path(REPO, wanted) or editable_install_of(REPO)
+    assert not on_sys_path(REPO, sys.path) or chosen
+    if not chosen:
         assert Path(ptr_ompl.__file__).resolve().parent != REPO / "ptr_ompl"
 
 
