@@ -41,6 +41,7 @@ EXAMPLES = 12
 def r2_si_case(rng):
     world, points = blocked_world(rng)
     setup = make_setup(world, "si")
+    setup.si.setup()            # as the bench's trial does before it solves (an si never set up is refused)
     return Case("R2-si", setup.si, points, setup)
 
 

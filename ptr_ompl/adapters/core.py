@@ -44,7 +44,26 @@ from .paths import check_path_states, path_from_array, read_planar_path
 from .spaces import SpaceTraits, space_traits
 from .validators import polygon_validator_of
 
-__all__ = ["CheckingCore", "PathInput", "exact_polygon_route"]
+__all__ = ["CheckingCore", "PathInput", "exact_polygon_route", "check_set_up", "SETUP_RULE"]
+
+SETUP_RULE = ("si was never set up (si.isSetup() is False and its space's validSegmentCount is 0): call ss.setup() "
+              "(or si.setup()) first: without it si.checkMotion tests end states only, so no shortcut could be trusted")
+
+
+def check_set_up(si: ob.SpaceInformation) -> None:
+    """StateSpaceError unless ``si`` has a validity checker and its space was set up (:data:`SETUP_RULE`).
+
+    What matters is the space: until ``si.setup()`` (``ss.setup()``,
+    ``ss.solve()``) has set it up, ``validSegmentCount`` is 0 and OMPL's
+    discrete motion validator tests a motion's end state only. Swapping a
+    checker or the resolution later makes ``si.isSetup()`` False again but
+    leaves the space as it was, so that is not refused (a replanning loop).
+    """
+    if si.getStateValidityChecker() is None:
+        raise StateSpaceError("si has no validity checker: call ss.setStateValidityChecker(...) (or "
+                              "si.setStateValidityChecker(...)), then ss.setup()")
+    if not si.isSetup() and not si.getStateSpace().getLongestValidSegmentLength() > 0.0:
+        raise StateSpaceError(SETUP_RULE)
 
 # A result this much longer than its input (relative) is a method's bug: the gate keeps the input and warns.
 # Below it, the difference is rounding in the sum of the lengths (the methods compare lengths as they go).
@@ -81,7 +100,9 @@ class CheckingCore:
     Parameters
     ----------
     si : ompl.base.SpaceInformation
-        The post-processor's ``si``; its checkers are read now.
+        The post-processor's ``si``; its checkers are read now. It must have
+        been set up (:func:`check_set_up`), else
+        :class:`~ptr_ompl.errors.StateSpaceError` before the path is touched.
     traits : SpaceTraits or None
         What the space offers (None: read now; a post-processor reads it once,
         since an ``si``'s space never changes).
@@ -96,6 +117,7 @@ class CheckingCore:
 
     def __init__(self, si: ob.SpaceInformation, *, traits: SpaceTraits | None = None, clearance: float = 0.0,
                  stats: Stats | None = None, budget: Budget | None = None, exact_route: bool = True) -> None:
+        check_set_up(si)
         self.si = si
         self.space = si.getStateSpace()
         self.traits = traits if traits is not None else space_traits(si)
@@ -180,6 +202,32 @@ class CheckingCore:
                 if not check(a, b):
                     raise PathError(f"motion {i} -> {j} of the input path is invalid and no shortcut replaces it; "
                                     "post-processors only shorten valid paths (it would hide the collision)")
+
+    # -- the generic route's tests --------------------------------------------------------------------
+
+    def motion_test(self):
+        """``check_motion(a, b)`` for a method that makes new states: ``si.isValid`` of both ends, then ``si.checkMotion``.
+
+        A motion validator need not test a motion's end states (OMPL's
+        discrete one assumes ``a`` valid; its constrained one tests neither;
+        a user's exact one may know nothing of the validity checker's rules),
+        so a state a method makes is tested with ``si.isValid`` before any
+        motion from or to it is taken: once per state (the answers are kept
+        with the states, whose ids then stay theirs).
+        """
+        is_valid, check = self.si.isValid, self.si.checkMotion
+        known: dict[int, tuple[object, bool]] = {}
+
+        def valid(state) -> bool:
+            hit = known.get(id(state))
+            if hit is None:
+                hit = known[id(state)] = (state, bool(is_valid(state)))
+            return hit[1]
+
+        def check_motion(a, b) -> bool:
+            return valid(a) and valid(b) and check(a, b)
+
+        return check_motion
 
     # -- the exact route's tests ----------------------------------------------------------------------
 

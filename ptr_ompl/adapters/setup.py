@@ -53,8 +53,8 @@ def map_bounds(world: PolygonMap) -> ob.RealVectorBounds:
 def make_simple_setup(world: PolygonMap, clearance: float = 0.0) -> og.SimpleSetup:
     """An ``og.SimpleSetup`` for ``world``: R^2 over its bounds, exact checkers, its start and goal.
 
-    The planner is left unset (SimpleSetup picks a default); set one with
-    ``ss.setPlanner(...)``. The goal threshold is OMPL's default (machine
+    Its ``si`` is set up (``si.isSetup()``). The planner is left unset
+    (SimpleSetup picks a default); set one with ``ss.setPlanner(...)``. The goal threshold is OMPL's default (machine
     epsilon), so an exact solution ends exactly at the goal.
     """
     if not isinstance(world, PolygonMap):
@@ -71,5 +71,8 @@ def make_simple_setup(world: PolygonMap, clearance: float = 0.0) -> og.SimpleSet
     start[0], start[1] = world.start
     goal[0], goal[1] = world.goal
     ss.setStartAndGoalStates(start, goal)
+    # ptr_ompl's own si, set up here: the post-processors refuse an si that is not (CheckingCore), and a
+    # later ss.setup() or ss.solve() does not set it up twice
+    si.setup()
     return ss
 

@@ -9,6 +9,7 @@ from __future__ import annotations
 from ompl import base as ob
 
 from ..maps import PolygonMap, check_clearance
+from .counting import CountingValidityChecker
 
 __all__ = ["PolygonValidityChecker", "PolygonMotionValidator", "polygon_validator_of", "polygon_map_of"]
 
@@ -58,14 +59,31 @@ class PolygonMotionValidator(ob.MotionValidator):
 
 
 def polygon_validator_of(si: ob.SpaceInformation) -> PolygonMotionValidator | None:
-    """``si``'s :class:`PolygonMotionValidator` when ``si`` is a 2-D RealVector space behind one, else None.
+    """``si``'s :class:`PolygonMotionValidator` when ``si``'s checkers in force test exactly what its map says, else None.
 
-    Only then are a path's first two coordinates its whole state, so the
-    post-processors may work on the map's coordinates directly.
+    That is: a 2-D RealVector space (a path's first two coordinates are its
+    whole state), a motion validator of exactly this class (a user's subclass
+    may override ``checkMotion`` with a rule of its own: it is asked through
+    ``si`` like any other validator), and a validity checker that is
+    ptr_ompl's own :class:`PolygonValidityChecker` (exactly this class) over
+    the same map and clearance, or the one counting checker
+    (:class:`~ptr_ompl.adapters.counting.CountingValidityChecker`) around
+    such a checker's ``isValid`` (it only counts: the bench's exact mode).
+    Only then may the post-processors work on the map's coordinates directly.
+    Read at each call: a user may swap the checkers of an ``si`` at any time.
     """
     validator = si.getMotionValidator()
-    if (isinstance(validator, PolygonMotionValidator) and si.getStateDimension() == 2
+    if not (type(validator) is PolygonMotionValidator and si.getStateDimension() == 2
             and isinstance(si.getStateSpace(), ob.RealVectorStateSpace)):
+        return None
+    checker: object = si.getStateValidityChecker()
+    if type(checker) is CountingValidityChecker:
+        test = checker.test
+        if getattr(test, "__func__", None) is not PolygonValidityChecker.isValid:
+            return None
+        checker = getattr(test, "__self__", None)
+    if (type(checker) is PolygonValidityChecker and checker.world is validator.world
+            and checker.min_clearance == validator.min_clearance):
         return validator
     return None
 

@@ -154,7 +154,13 @@ class BenchSetup:
         space = _space(world, scene)
         self.ss = og.SimpleSetup(space)
         si = self.ss.getSpaceInformation()
-        self.checker = CountingValidityChecker(si, _state_test(world, scene, checker))
+        if checker == "exact" and scene is None:
+            from ..adapters import PolygonValidityChecker
+
+            # ptr_ompl's own state test, counted: the post-processors' polygon fast path recognises it
+            self.checker = CountingValidityChecker(si, PolygonValidityChecker(si, world).isValid)
+        else:
+            self.checker = CountingValidityChecker(si, _state_test(world, scene, checker))
         self.ss.setStateValidityChecker(self.checker)
         self.validator = None
         if checker == "exact":

@@ -9,7 +9,9 @@
   ``python -m studies.interpolation_study``).
 
 They work through ``si`` alone: segments are tested with ``si.checkMotion``
-in the path's direction, new states are made by the state space's own
+in the path's direction (and every state they make with ``si.isValid``: a
+motion validator need not test a motion's end states,
+:meth:`~ptr_ompl.adapters.core.CheckingCore.motion_test`), new states are made by the state space's own
 ``interpolate`` into ``si.allocState()`` states and lengths come from
 ``si.distance``. The midpoint methods work in any space with a motion
 validator: where the space says its interpolation is not symmetric or its
@@ -132,7 +134,7 @@ class _MidpointFamily(PathPostProcessor):
 
     def shorten_states(self, core: CheckingCore, states: list) -> list:
         si, traits = core.si, core.traits
-        return self._run_algorithm(list(states), si.checkMotion, _space_interpolate(si), si.distance,
+        return self._run_algorithm(list(states), core.motion_test(), _space_interpolate(si), si.distance,
                                    symmetric=traits.symmetric_interpolate, metric=traits.metric,
                                    **self._options(core))
 
@@ -307,7 +309,7 @@ class VertexPulling(PathPostProcessor):
         # One motion check costs far more than a Python call here, so the shortcut steps test lazily.
         # symmetric=False: OMPL's Reeds-Shepp space says its interpolation is symmetric, but where two
         # curves tie a -> b and b -> a differ (tests/test_spaces_properties.py, draw 404): test forward only
-        return pull_vertices(list(states), si.checkMotion, _space_interpolate(si), si.distance, lazy=True,
+        return pull_vertices(list(states), core.motion_test(), _space_interpolate(si), si.distance, lazy=True,
                              symmetric=False, **self._options(core))
 
 
