@@ -203,7 +203,9 @@ def test_post_processor_budgets(checker, name, raw_xy):
 
 def test_taut_dropin_reports_its_stop_in_last_stats(raw_xy):
     _, processor, _ = process("discrete", "TautDropIn", raw_xy, max_calls=5)
-    assert processor.last_stats.stopped == "max_calls" and processor.last_stats.validity_calls <= 5 + len(raw_xy)
+    # beyond the budget: the input's states, and its motions (it stopped before any shortcut: the input is the result)
+    beyond = len(raw_xy) + processor.last_stats.extras.phase_calls.get("input motions", 0)
+    assert processor.last_stats.stopped == "max_calls" and processor.last_stats.validity_calls <= 5 + beyond
     with pytest.warns(DeprecationWarning, match="max_calls"):
         _, old, _ = process("discrete", "TautDropIn", raw_xy, max_checks=5)     # its name before 0.2
     assert old.last_stats.stopped == "max_calls"

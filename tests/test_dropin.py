@@ -416,7 +416,12 @@ def test_budgets_stop_early_and_stay_valid(budget):
     processor = TautDropIn(si, **budget)
     check_result(si, path, processor)
     assert processor.last_stats.stopped in ("max_calls", "max_time")
-    assert processor.last_stats.validity_calls <= unlimited.last_stats.validity_calls
+    # the search costs no more than the unlimited one's; stopped before any shortcut, the input is the result and
+    # its motions are tested beyond the budget (a returned path's every motion is tested: issue 21, situation 4)
+    extras = processor.last_stats.extras
+    assert extras.phase_calls.get("input motions", 0) > 0 or processor.last_stats.changed
+    assert processor.last_stats.validity_calls - extras.phase_calls.get("input motions", 0) <= (
+        unlimited.last_stats.validity_calls)
 
 
 def test_colliding_input_state_raises():

@@ -424,7 +424,6 @@ def _refuses_colliding(name, ss, points, kind):
                 f"{after.tolist()} with invalid motion(s) {motions_bad} (state(s) {states_bad}) instead of PathError")
 
 
-@pytest.mark.xfail(reason="issue 21 situation 4: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("name, kind", GENERIC_BUDGETS)
 def test_a_colliding_input_is_refused_with_or_without_a_budget(name, kind):
     """A colliding motion that no shortcut repairs, on a user's si (lazy validation there): rule 4, refused with
@@ -433,7 +432,6 @@ def test_a_colliding_input_is_refused_with_or_without_a_budget(name, kind):
     _refuses_colliding(name, users_setup(), CROSSING, kind)
 
 
-@pytest.mark.xfail(reason="issue 21 situation 4: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("name, kind", GENERIC_BUDGETS)
 def test_a_two_state_colliding_path_is_refused_on_a_users_si(name, kind):
     """A 2-state path whose only motion collides: there is nothing to shorten, and nothing to hide either:
@@ -441,7 +439,6 @@ def test_a_two_state_colliding_path_is_refused_on_a_users_si(name, kind):
     _refuses_colliding(name, users_setup(), STRAIGHT, kind)
 
 
-@pytest.mark.xfail(reason="issue 21 situation 4: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("name, kind", POLYGON_BUDGETS)
 def test_a_colliding_input_is_refused_on_a_polygon_map(name, kind):
     """The same on a PolygonMap setup: the methods with a polygon route test the whole input there first (held,
@@ -454,7 +451,6 @@ LID_ON_AROUND = PolygonMap(100, 100, [[(40, 0), (60, 0), (60, 80), (40, 80)], [(
                            start=(10, 10), goal=(90, 10), name="an obstacle on AROUND's motion 3 -> 4")
 
 
-@pytest.mark.xfail(reason="issue 21 situation 4: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("setup_kind", ["users callback", "polygon map"])
 @pytest.mark.parametrize("kind", ["none", "max_time", "count"])
 def test_simplify_solution_after_an_obstacle_appears_on_the_solution_path(setup_kind, kind):
@@ -538,7 +534,6 @@ def untested_motions(si, path, recorder):
 
 
 
-@pytest.mark.xfail(reason="issue 21 situation 4: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("recording", ["a recording motion validator", "a recording checker, OMPL's discrete validator"])
 @pytest.mark.parametrize("name, kind", GENERIC_BUDGETS)
 def test_every_motion_of_a_returned_path_was_tested(name, kind, recording):

@@ -71,7 +71,7 @@ class PathPostProcessor:
         The method tests the input itself as its work goes, always (TautDropIn:
         every state, and the input motions the result keeps, spending its
         budget on them; a colliding one it needs raises ``PathError``): step 1
-        then only reads the path, and tests the states of a 2-state path.
+        then only reads the path, and tests a 2-state path (its states and its motion).
     """
 
     name: str | None = None
@@ -161,7 +161,7 @@ class PathPostProcessor:
         lazy = self.check_input and data.xy is None and self.lazy_input_check and data.n >= 3
         if self.checks_own_input:
             if data.n < 3:
-                core.validate_states(data)
+                core.validate_input(data)           # nothing to shorten, and nothing to hide either
         elif lazy:
             core.validate_states(data)
         elif self.check_input:

@@ -62,7 +62,9 @@ class TautDropIn(PathPostProcessor):
     a tenth of the resolution tests, at up to ten times the calls of each
     accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its
     deprecated name) and ``max_time`` (seconds): when a budget runs out the
-    search stops, the pieces not yet tested are tested, and the best valid
+    search stops, the pieces not yet tested are tested (all the input's
+    motions when it stops before any shortcut: their validity calls are
+    charged beyond the budget, as the input's states are), and the best valid
     path so far is returned. The rules'
     numbers are the schedule's (``ptr_ompl.algorithms.taut_dropin.METRIC``, or
     ``NONMETRIC`` where the space is no metric space). ``last_stats`` holds the

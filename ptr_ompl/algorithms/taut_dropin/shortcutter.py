@@ -44,8 +44,9 @@ collided at 10x in every result; the standoff did not). One round of steps
 not measured to pay.
 
 Budget (validity calls, and seconds): when it runs out, the search stops (in
-step 2: the input is returned unchanged; later: the path so far); the final
-gate still runs, so the result is always valid. Colliding input: an invalid
+step 2: the input is returned unchanged, once every input motion has been
+tested, whatever the budget; later: the path so far); the final gate still
+runs, so the result is always valid. Colliding input: an invalid
 input state raises ``ValueError``; a blocked input motion that no jump passes
 over raises ``ValueError``; one that a tested jump passes over is dropped and
 the result is valid. A valid input is never refused: where a piece between
@@ -105,7 +106,8 @@ class Shortcutter:
         except Exhausted:
             self.stats.stopped = self.walker.budget.stopped
             self._tally("jumps")
-            return points                            # the input, unchanged (nothing verified beyond its states)
+            self.input_motions()                     # the input is the result: every motion of it tested
+            return points
         self._tally("jumps")
         base = list(self.path.states)
         if path_length(base, distance) > input_length:
@@ -139,6 +141,17 @@ class Shortcutter:
                 raise ValueError(f"state {i} of the input path is invalid")
         walker.under_budget = True
         self._tally("input")
+
+    def input_motions(self):
+        """When the budget ran out in step 2: test every input motion, whatever the budget (the input is returned
+        as it is, and every motion of a returned path has been tested); ValueError names the first blocked one."""
+        walker, points = self.walker, self.points
+        walker.under_budget = False
+        for i in range(len(points) - 1):
+            if not walker.motion(points[i], points[i + 1])[0]:
+                raise ValueError(f"motion {i} -> {i + 1} of the input path is invalid (the budget ran out before "
+                                 "a shortcut could pass over it)")
+        self._tally("input motions")
 
     # -- 2. greedy galloping jumps ------------------------------------------------------------------------
 
