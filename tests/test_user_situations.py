@@ -118,7 +118,7 @@ def shorten(name, ss, path, **options):
     if name == SIMPLIFY:
         assert ss.getSolutionPath() is path
         return simplify_solution(ss, **options).changed
-    return POST_PROCESSORS[name](ss.getSpaceInformation(), **options).rewire(path)
+    return POST_PROCESSORS[name](ss.getSpaceInformation(), **options).shorten(path)
 
 
 def as_solution(ss, path):
@@ -209,7 +209,7 @@ def test_an_si_never_set_up_is_refused(name):
 
 @pytest.mark.parametrize("name", GENERIC)
 def test_a_processor_built_before_setup_works_once_si_is_set_up(name):
-    """The refusal is about the si at ``rewire()`` time: a processor built before ``si.setup()`` (as a user builds
+    """The refusal is about the si at ``shorten()`` time: a processor built before ``si.setup()`` (as a user builds
     it before ``ss.solve()``) shortens validly once si is set up."""
     ss = users_setup(setup=False)
     si = ss.getSpaceInformation()
@@ -217,7 +217,7 @@ def test_a_processor_built_before_setup_works_once_si_is_set_up(name):
     si.setup()
     path = path_of_rows(si, AROUND)
     before, length = rows_of(si, path), path.length()
-    processor.rewire(path)
+    processor.shorten(path)
     after = assert_promises(si, path, before, length, name)
     assert len(after) > 2, f"{name} went straight through the wall"
 
@@ -351,14 +351,14 @@ SWAPS += [("users callback", n) for n in GENERIC]
 def test_checkers_swapped_after_construction_are_the_ones_obeyed(kind, name):
     """A replanning loop gives the same si the checkers of an updated map (one more obstacle, on the old
     solution's shortcut over the wall) and reuses its post-processors. Rule: what the checkers are is read at
-    each ``rewire()`` call, not at construction: the result is valid under the new checkers. (simplify_solution
+    each ``shorten()`` call, not at construction: the result is valid under the new checkers. (simplify_solution
     builds its post-processor at each call; the user's-callback rows go through si already.)"""
     ss = users_setup() if kind == "users callback" else polygon_setup()
     si = ss.getSpaceInformation()
     processor = None if name == SIMPLIFY else POST_PROCESSORS[name](si)
     old = path_of_rows(si, AROUND)
     if processor is not None:
-        processor.rewire(old)                    # the first round of the loop, on the old map
+        processor.shorten(old)                    # the first round of the loop, on the old map
         _, crossing = bad_motions(si, old)
         assert not crossing
     _swap_to(ss, kind, WALL_AND_LID)
@@ -373,7 +373,7 @@ def test_checkers_swapped_after_construction_are_the_ones_obeyed(kind, name):
             as_solution(ss, path)
             simplify_solution(ss)
         else:
-            processor.rewire(path)
+            processor.shorten(path)
     except StateSpaceError as error:
         assert name in POLYGON_ONLY and kind == "users exact validator", f"{name} refused the new checkers: {error}"
         assert_untouched(si, path, before, name)
@@ -614,7 +614,6 @@ def _free_setup(space, checker=None, resolution=None):
     return ss
 
 
-@pytest.mark.xfail(reason="issue 21 situation 5: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("case", sorted(NON_FINITE))
 @pytest.mark.parametrize("name", names_and(SIMPLIFY))
 def test_non_finite_values_the_distance_misses_are_refused(name, case):
@@ -645,17 +644,21 @@ def assert_refused_naming(name, ss, path, state, rule):
 BOUNDS_RULE = re.compile(r"satisfiesBounds|\[-π, π\)|\[-pi, pi\)|bounds")
 
 
-@pytest.mark.xfail(reason="issue 21 situation 6: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("name", names_and(SIMPLIFY))
-def test_values_outside_the_bounds_are_refused(name):
-    """A state outside the space's bounds that the user's checker lets through (it only knows the wall): the
-    rule is ``si.satisfiesBounds`` for every state, else PathError naming the state and the rule."""
+def test_real_values_outside_the_bounds_keep_every_promise(name):
+    """An R^n value outside the space's bounds is represented exactly and measured right: it is not refused (OMPL's
+    own planners leave such states: RRTConnect on a Dubins space, tests/test_dropin.py's car case). The result
+    keeps every promise under the user's checker, which here only knows the wall."""
     ss = users_setup(checker=lambda state: not (40 <= state[0] <= 60 and state[1] <= 80))
-    path = path_of_rows(ss.getSpaceInformation(), [(10, 10), (10, 120), (90, 120), (90, 10)])       # y = 120 > 100
-    assert_refused_naming(name, ss, path, 1, BOUNDS_RULE)
+    si = ss.getSpaceInformation()
+    path = path_of_rows(si, [(10, 10), (10, 120), (90, 120), (90, 10)])       # y = 120 > 100
+    if name == SIMPLIFY:
+        as_solution(ss, path)
+    before, length = rows_of(si, path), path.length()
+    shorten(name, ss, path)
+    assert_promises(si, path, before, length, name)
 
 
-@pytest.mark.xfail(reason="issue 21 situation 6: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("case", ["SO(2) chain, start angle 3π", "SE(2), start yaw 3π"])
 @pytest.mark.parametrize("name", names_and(SIMPLIFY))
 def test_angles_outside_their_bounds_are_refused_without_runaway_allocation(name, case):
@@ -671,9 +674,21 @@ def test_angles_outside_their_bounds_are_refused_without_runaway_allocation(name
     assert report["untouched"], f"{name} on {case} changed the path it refused"
 
 
+def test_a_motion_cut_into_too_many_pieces_is_refused_not_allocated(monkeypatch):
+    """The bound behind the bounds check: TautDropIn refuses a motion whose ``validSegmentCount`` exceeds
+    ``MAX_SEGMENTS`` (a distance that came out wrong) instead of building its grid states (lowered here to 4)."""
+    from ptr_ompl.postprocessors import dropin
+    monkeypatch.setattr(dropin, "MAX_SEGMENTS", 4)
+    ss = users_setup(checker=lambda state: True)
+    path = path_of_rows(ss.getSpaceInformation(), [(10, 10), (50, 50), (90, 10)])
+    before = rows_of(ss.getSpaceInformation(), path)
+    with pytest.raises(PathError, match=r"validSegmentCount gives \d+ pieces for one motion, more than 4"):
+        POST_PROCESSORS["TautDropIn"](ss.getSpaceInformation()).shorten(path)
+    np.testing.assert_array_equal(rows_of(ss.getSpaceInformation(), path), before)
+
+
 # -- 7. a path of another space with as many values ------------------------------------------------------------------
 
-@pytest.mark.xfail(reason="issue 21 situation 7: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("name", GENERIC)
 def test_a_path_of_a_compound_of_another_order_is_refused_without_a_crash(name):
     """A path in a hand-built compound (SO(2), R^2) given to a post-processor built on (R^2, SO(2)): as many
@@ -727,7 +742,7 @@ def test_a_path_of_another_si_is_refused(kind, name):
     assert _belongs_to_a_walled_si(path)
     before = rows_of(si_a, path)
     with pytest.raises(PathError) as info:
-        changed = POST_PROCESSORS[name](si_b).rewire(path)
+        changed = POST_PROCESSORS[name](si_b).shorten(path)
         after = rows_of(si_a, path)
         pytest.fail(f"{name} accepted a path of another si (returned {changed}; now {after.tolist()}, "
                     f"{'crossing' if not WALL.path_free(after) else 'clear of'} its own si's wall, "
@@ -830,7 +845,6 @@ def constrained_rows(path):
     return rows
 
 
-@pytest.mark.xfail(reason="issue 21 situation 9: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("rows", sorted(SPHERE_PATHS))
 @pytest.mark.parametrize("kind", CONSTRAINED)
 @pytest.mark.parametrize("name", NAMES + [SIMPLIFY])
@@ -1280,7 +1294,7 @@ def test_other_spaces_keep_every_promise(name, space):
     options = {"max_checks": 40} if "Trochoid" in space and "max_checks" in POST_PROCESSORS[name].budgets else {}
     try:
         processor = POST_PROCESSORS[name](si, **options)
-        processor.rewire(path)
+        processor.shorten(path)
     except StateSpaceError as error:
         check_refusal(type("Case", (), {"si": si, "kind": space})(), name, error)
         np.testing.assert_array_equal(_rows_of(si, path), before)
@@ -1325,7 +1339,7 @@ def test_duplicates_loops_and_long_paths_are_fine(setup_kind, name, path_kind):
     processor = POST_PROCESSORS[name](si)
     for round_ in ("first call", "second call"):
         before, length = rows_of(si, path), path.length()
-        processor.rewire(path)
+        processor.shorten(path)
         assert_promises(si, path, before, length, f"{name} on {path_kind}, {round_}")
 
 
@@ -1394,7 +1408,7 @@ def test_threads_with_a_processor_each_are_fine(setup_kind, name):
     ss = setup()
     si = ss.getSpaceInformation()
     alone = path_of_rows(si, DENSE_AROUND)
-    POST_PROCESSORS[name](si).rewire(alone)
+    POST_PROCESSORS[name](si).shorten(alone)
     expected = rows_of(si, alone)
     results, errors = [], []
 
@@ -1405,7 +1419,7 @@ def test_threads_with_a_processor_each_are_fine(setup_kind, name):
             processor = POST_PROCESSORS[name](own_si)
             for _ in range(3):
                 path = path_of_rows(own_si, DENSE_AROUND)
-                processor.rewire(path)
+                processor.shorten(path)
                 results.append(rows_of(own_si, path))
         except BaseException as error:  # noqa: BLE001 (reported by the test)
             errors.append(error)

@@ -8,6 +8,11 @@ states that Python allocated are never freed by hand.
 from __future__ import annotations
 
 import math
+import os
+import re
+import sys
+import tempfile
+import threading
 from typing import cast
 
 import numpy as np
@@ -16,6 +21,7 @@ from ompl import base as ob
 from ompl import geometric as og
 
 from ..errors import PathError
+from .spaces import angle_slots, space_name, state_reader
 
 __all__ = ["check_path_states", "read_planar_path", "path_to_array", "path_from_array"]
 
@@ -38,7 +44,7 @@ def _check_dimension(si, path):
     if values and values != space.getDimension():
         raise PathError(
             f"the path's states have {values} coordinate(s), but this post-processor's space "
-            f"{space.getName()} has dimension {space.getDimension()}: the path must come from the "
+            f"{space_name(space)} has dimension {space.getDimension()}: the path must come from the "
             "same SpaceInformation"
         )
     return values
@@ -61,16 +67,83 @@ def _check_value_count(si, path):
     if values != expected:
         raise PathError(
             f"the path's states have {values} value(s), but this post-processor's space "
-            f"{si.getStateSpace().getName()} has {expected}: the path must come from the same SpaceInformation"
+            f"{space_name(si.getStateSpace())} has {expected}: the path must come from the same SpaceInformation"
         )
 
 
-def _check_type(si, state, i):
-    reference = type(si.allocState())
+_PRINTING = threading.Lock()     # one capture of the C++ stdout at a time
+_NUMBER = re.compile(r"[-+]?(?:nan|inf|\d+\.?\d*(?:e[-+]?\d+)?)", re.IGNORECASE)
+
+
+def _printed_structure(path):
+    """How the path's own space prints its first state, its values replaced by ``#`` (None where it cannot be read).
+
+    A compound state does not know its own layout from Python: ``state[i]``
+    past its component count reads foreign memory (the interpreter dies), and
+    ``repr(path)`` prints the values only. ``path.print()`` prints each state's
+    type and values with the path's own space (``Compound state [``,
+    ``SO2State [0.5]``, ``RealVectorState [1 2]``, ``]``), to the C++
+    stdout: it is read from file descriptor 1, redirected to a temporary file
+    for the call. A one-state copy is printed, so this costs the same for any
+    path length (about 0.2 ms).
+    """
+    first = og.PathGeometric(path)
+    first.keepBefore(first.getState(0))
+    with _PRINTING, tempfile.TemporaryFile() as out:
+        try:
+            sys.stdout.flush()
+            saved = os.dup(1)
+        except (OSError, ValueError):
+            return None                 # no file descriptor 1 to borrow: only the value count is compared
+        try:
+            os.dup2(out.fileno(), 1)
+            first.print()
+        finally:
+            os.dup2(saved, 1)
+            os.close(saved)
+        out.seek(0)
+        text = out.read().decode("utf-8", "replace")
+    # the first state's lines (keepBefore measures with the space's distance, which an unnormalised angle can
+    # make negative: more states may follow): a line that ends with "[" opens a compound, "]" closes one
+    lines = text.split(" states\n", 1)[-1].strip().splitlines()
+    first_state, depth = [], 0
+    for line in lines:
+        line = line.strip()
+        first_state.append(_NUMBER.sub("#", line))
+        depth += 1 if line.endswith("[") else -1 if line == "]" else 0
+        if depth <= 0:
+            break
+    return first_state
+
+
+def _check_structure(si, path):
+    """PathError unless the path's own space lays a state out as ``si``'s space does (a compound's components).
+
+    The one check that runs before ``si`` touches a state of a generic
+    compound space: a compound (SO(2), R^2) given to (R^2, SO(2)) has as many
+    values and the same state type, and ``si.distance`` on it crashed the
+    interpreter.
+    """
+    theirs = _printed_structure(path)
+    if theirs is None:
+        return
+    own = og.PathGeometric(si)
+    own.append(si.allocState())         # its values are never read, only their layout printed
+    ours = _printed_structure(own)
+    if theirs != ours:
+        raise PathError(
+            f"the path's states are laid out as {' '.join(theirs)}, but this post-processor's space "
+            f"{space_name(si.getStateSpace())} lays them out as {' '.join(ours or [])} (# a value): the path "
+            "must come from the same SpaceInformation"
+        )
+
+
+def _check_type(si, state, i, reference=None):
+    reference = type(si.allocState()) if reference is None else reference
     if type(state) is not reference:
         raise PathError(
             f"state {i} of the path is a {type(state).__name__}, but this post-processor's space "
-            f"{si.getStateSpace().getName()} makes {reference.__name__}: the path must come from "
+            f"{space_name(si.getStateSpace())} makes {reference.__name__}: the path must come from "
             "the same SpaceInformation"
         )
 
@@ -78,35 +151,75 @@ def _check_type(si, state, i):
 def _length_mismatch(si, measured, path):
     return PathError(
         f"the path measures {path.length():g} in its own space but {measured:g} in this post-processor's "
-        f"space {si.getStateSpace().getName()}: the path must come from the same SpaceInformation"
+        f"space {space_name(si.getStateSpace())}: the path must come from the same SpaceInformation"
     )
 
 
 def check_path_states(si, path):
-    """Raise :class:`PathError` unless every state of ``path`` belongs to ``si``'s space and is finite.
+    """Raise :class:`PathError` unless every state of ``path`` belongs to ``si``'s space, is finite and its angles in [-π, π).
 
     A state from another kind of space (an SE(2) path given to an R^2
     post-processor, say) is detected by its type, a path of another dimension
     (R^n, or a compound of another number of angles) by how many values its own
     space prints (or, where that space was never set up, by its length
-    measured both ways); NaN and infinite values by
-    ``si.distance(s, s)``, which is NaN for them in every OMPL space.
+    measured both ways), a generic compound of another layout by how its own
+    space prints a state (:func:`_printed_structure`), all before ``si``
+    touches a state. Then each state: every value finite (read one by one:
+    OMPL's SO(3) distance from a quaternion ``(inf, 0, 0, 0)`` to itself is 0,
+    so ``si.distance(s, s)`` only backs this up where the values cannot be
+    read), and every SO(2) angle in [-π, π) (outside it OMPL's SO(2) distance
+    can come out negative and ``validSegmentCount`` wrap to about 4.29e9); a
+    negative distance between two states is refused in any space. R^n values
+    outside the space's bounds are not refused: the bounds are where a planner
+    samples, any finite value is represented, and OMPL's own planners leave
+    them (RRTConnect on a Dubins space: y = 20.415 on [0, 20],
+    tests/test_dropin.py's car case, seed 3).
     """
+    space = si.getStateSpace()
+    reference = type(si.allocState())
     if path.getStateCount():
-        if isinstance(si.getStateSpace(), ob.RealVectorStateSpace):
+        if isinstance(space, ob.RealVectorStateSpace):
             _check_dimension(si, path)
         else:
             _check_value_count(si, path)
+            if reference is ob.CompoundState:
+                _check_structure(si, path)
+    read, angles = state_reader(space), angle_slots(space)
     states = path.getStates()
+    if read is not None and states:
+        try:
+            read(states[0])
+        except (TypeError, AttributeError):
+            read = None             # a space whose states this reader does not know (Owen's): the distance alone
     length = 0.0
     for i, state in enumerate(states):
-        _check_type(si, state, i)
+        _check_type(si, state, i, reference)
+        if read is not None:
+            values = read(state)
+            if not all(map(math.isfinite, values)):
+                raise _not_finite(i)
+            if angles and not all(-math.pi <= values[k] < math.pi for k in angles):
+                raise _angle_out_of_bounds(i, space, [values[k] for k in angles])
         if not math.isfinite(si.distance(state, state)):
-            raise PathError(f"state {i} of the path has a NaN or infinite value; a path must be finite")
+            raise _not_finite(i)
         if i:
-            length += si.distance(states[i - 1], state)
+            step = si.distance(states[i - 1], state)
+            if step < 0.0:          # never right; what an unnormalised angle does to OMPL's SO(2) distance
+                raise PathError(f"the motion from state {i - 1} to state {i} of the path measures {step:g} in "
+                                f"{space_name(space)}: a distance is never negative (a value outside its bounds?)")
+            length += step
     if not math.isclose(length, path.length(), rel_tol=1e-9, abs_tol=1e-12):
         raise _length_mismatch(si, length, path)
+
+
+def _not_finite(i):
+    return PathError(f"state {i} of the path has a NaN or infinite value; a path must be finite")
+
+
+def _angle_out_of_bounds(i, space, angles):
+    return PathError(f"state {i} of the path has an angle outside [-pi, pi) (its SO(2) values {angles}) in "
+                     f"{space_name(space)}: OMPL's SO(2) distance is wrong there (it can come out negative); "
+                     "normalise the angle (math.remainder(a, 2 * math.pi), and -pi for pi)")
 
 
 def read_planar_path(si, path):

@@ -30,7 +30,8 @@ from ompl import base as ob
 
 from ..errors import StateSpaceError
 
-__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid"]
+__all__ = ["SpaceTraits", "space_traits", "space_name", "angle_slots", "state_reader", "state_writer", "state_key",
+           "require", "rows_valid", "states_valid"]
 
 StateReader = Callable[[ob.State], tuple]
 StateWriter = Callable[[ob.State, Sequence[float]], None]
@@ -56,6 +57,20 @@ class SpaceTraits:
     def symmetric(self) -> bool:
         """Distance and interpolation both the same either way: a motion ``b -> a`` is ``a -> b`` backwards."""
         return self.symmetric_distance and self.symmetric_interpolate
+
+
+def space_name(space: ob.StateSpace) -> str:
+    """``space.getName()``, or the class name where OMPL 2.0.1's binding cannot convert it.
+
+    ``getName()`` raises ``TypeError`` on ``ProjectedStateSpace``,
+    ``AtlasStateSpace`` and ``TangentBundleStateSpace`` (the wrapper spaces of
+    OMPL's constrained planning): every message that names a space goes
+    through here.
+    """
+    try:
+        return str(space.getName())
+    except TypeError:
+        return type(space).__name__
 
 
 def _leaf_reader(space: ob.StateSpace) -> tuple[StateReader, int] | None:
@@ -107,6 +122,23 @@ def state_reader(space: ob.StateSpace) -> StateReader | None:
     """
     found = _reader(space)
     return None if found is None else found[0]
+
+
+def angle_slots(space: ob.StateSpace) -> list[int]:
+    """Where :func:`state_reader`'s values are SO(2) angles (SE(2)'s yaw, a compound's SO(2) parts); [] where none or unknown."""
+    if isinstance(space, ob.SE2StateSpace):
+        return [2]
+    if isinstance(space, ob.SO2StateSpace):
+        return [0]
+    found = _reader(space)
+    if found is None or not isinstance(space, ob.CompoundStateSpace):
+        return []
+    slots, start = [], 0
+    for i in range(space.getSubspaceCount()):
+        sub = space.getSubspace(i)
+        slots += [start + k for k in angle_slots(sub)]
+        start += _reader(sub)[1]  # type: ignore[index]   # every part has a reader: the compound has one
+    return slots
 
 
 def _leaf_writer(space: ob.StateSpace) -> tuple[StateWriter, int] | None:
@@ -165,7 +197,7 @@ def state_writer(space: ob.StateSpace) -> StateWriter:
     """``write(state, values)``: the inverse of :func:`state_reader`; StateSpaceError where it has none."""
     found = _writer(space)
     if found is None:
-        raise StateSpaceError(f"ptr_ompl cannot write states of {space.getName()} ({type(space).__name__}): "
+        raise StateSpaceError(f"ptr_ompl cannot write states of {space_name(space)} ({type(space).__name__}): "
                               "it writes R^n, SO(2), SO(3), SE(2), SE(3) (Dubins, Reeds-Shepp) and compounds of them")
     return found[0]
 
@@ -175,7 +207,7 @@ def space_traits(si: ob.SpaceInformation) -> SpaceTraits:
     space = si.getStateSpace()
     found = _reader(space)
     return SpaceTraits(
-        name=f"{space.getName()} ({type(space).__name__})",
+        name=f"{space_name(space)} ({type(space).__name__})",
         symmetric_distance=bool(space.hasSymmetricDistance()),
         symmetric_interpolate=bool(space.hasSymmetricInterpolate()),
         metric=bool(space.isMetricSpace()),

@@ -31,6 +31,11 @@ __all__ = ["TautDropIn"]
 # calls happen inside OMPL and are not in phase_calls.
 _REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
 
+# The most pieces one motion may be cut into. validSegmentCount comes from a distance that can be wrong (an SO(2)
+# value of 3*pi gives a negative one, and the unsigned count wraps to about 4.29e9): the walk and the grid states
+# would allocate without bound. The input's states are checked within bounds first; this stands for the rest.
+MAX_SEGMENTS = 1 << 24
+
 
 class TautDropIn(PathPostProcessor):
     """Greedy galloping shortcuts, corner cuts backed off from what blocked them, long shortcuts: all through ``si.isValid``.
@@ -112,6 +117,14 @@ class TautDropIn(PathPostProcessor):
             return out
 
         scratch = si.allocState()
+        count = space.validSegmentCount
+
+        def segment_count(a, b):
+            n = count(a, b)
+            if n > MAX_SEGMENTS:
+                raise ValueError(f"validSegmentCount gives {n} pieces for one motion, more than {MAX_SEGMENTS} "
+                                 "(a distance that came out wrong: a value outside its bounds?)")
+            return n
 
         def probe(a, b, t):                    # a state tested once and dropped: one scratch state, reused
             space.interpolate(a, b, t, scratch)
@@ -125,7 +138,7 @@ class TautDropIn(PathPostProcessor):
         # to a line and the dearer steps need a metric
         schedule = METRIC if self.traits.metric else NONMETRIC
         try:
-            return taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
+            return taut_dropin(states, si.isValid, interpolate, si.distance, segment_count,
                                schedule=schedule, recheck=self.recheck, key=state_key(si),
                                budget=core.budget, stats=core.stats,
                                check_motion=si.checkMotion if custom else None, probe=probe)

@@ -7,6 +7,7 @@ from numpy.typing import NDArray
 from ompl import base as ob
 
 from ..adapters import CheckingCore
+from ..adapters.spaces import space_name
 from ..algorithms import homotopic_shortest_path
 from ..errors import StateSpaceError
 from .base import PathPostProcessor, register_post_processor
@@ -59,7 +60,7 @@ class HomotopicShortestPath(PathPostProcessor):
         if self.world is None:
             raise StateSpaceError(
                 f"HomotopicShortestPath needs a SpaceInformation from PolygonMap.simple_setup; "
-                f"the space {si.getStateSpace().getName()!r} has no polygon map behind it"
+                f"the space {space_name(si.getStateSpace())!r} has no polygon map behind it"
             )
         if self.segment_clearance > 0.0:
             raise StateSpaceError(
