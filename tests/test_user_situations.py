@@ -731,26 +731,20 @@ def _belongs_to_a_walled_si(path):
     return not probe.check()
 
 
-@pytest.mark.xfail(reason="issue 21 situation 8: its rule comes in a later commit", strict=False)
 @pytest.mark.parametrize("kind, name", [("polygon map", n) for n in NAMES] + [("users callback", n) for n in GENERIC])
-def test_a_path_of_another_si_is_refused(kind, name):
+def test_a_path_of_another_si_is_checked_under_the_processors_and_stays_on_its_own(kind, name):
     """A path planned on one si (with a wall) given to a post-processor built on another si over the same space
-    object (no wall). Rule (the one chosen): refused with PathError saying the path belongs to another
-    SpaceInformation and how to move it explicitly (``og.PathGeometric(si, states)``); never moved silently."""
+    object (no wall). Rule (docs/api.md, "What a post-processor reads from si"): the processor's si is the one
+    that counts (a path does not say which si it was made on: OMPL's bindings do not expose it), so the result
+    keeps every promise under the processor's si; and the path stays on its own si (its states rewritten
+    through it), never moved silently onto the processor's."""
     si_a, si_b, keep = _two_si(kind)
     path = path_of_rows(si_a, AROUND)
     assert _belongs_to_a_walled_si(path)
-    before = rows_of(si_a, path)
-    with pytest.raises(PathError) as info:
-        changed = POST_PROCESSORS[name](si_b).shorten(path)
-        after = rows_of(si_a, path)
-        pytest.fail(f"{name} accepted a path of another si (returned {changed}; now {after.tolist()}, "
-                    f"{'crossing' if not WALL.path_free(after) else 'clear of'} its own si's wall, "
-                    f"{'still on its own si' if _belongs_to_a_walled_si(path) else 'moved onto the other si'})")
-    message = message_of(info)
-    assert "SpaceInformation" in message and "og.PathGeometric(si" in message, f"{name}: {message}"
-    assert_untouched(si_a, path, before, name)
-    assert _belongs_to_a_walled_si(path), f"{name} moved the refused path onto the other si"
+    before, length = rows_of(si_a, path), path.length()
+    POST_PROCESSORS[name](si_b).shorten(path)
+    assert_promises(si_b, path, before, length, name)
+    assert _belongs_to_a_walled_si(path), f"{name} moved the path onto the processor's si"
 
 
 # -- 9. OMPL's constrained spaces ----------------------------------------------------------------------------------------

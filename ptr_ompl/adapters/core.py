@@ -40,7 +40,7 @@ from ..algorithms.budget import Budget
 from ..algorithms.stats import Stats
 from ..errors import PathError, StateSpaceError
 from ..maps import PolygonMap
-from .paths import check_path_states, path_from_array, read_planar_path
+from .paths import check_path_states, path_from_array, read_planar_path, write_states
 from .spaces import SpaceTraits, space_traits
 from .validators import polygon_validator_of
 
@@ -258,7 +258,7 @@ class CheckingCore:
         length = float(np.hypot(*np.diff(new_xy, axis=0).T).sum())
         if length > data.length * (1.0 + LONGER_TOLERANCE) + LONGER_TOLERANCE:
             return self._refuse(f"returned a longer path ({length:.12g} > {data.length:.12g})")
-        path.assign(path_from_array(self.si, new_xy))
+        path_from_array(self.si, new_xy, into=path)     # the path keeps its own si (docs/api.md)
         return True
 
     def finish_states(self, path: og.PathGeometric, data: PathInput, new_states: list) -> bool:
@@ -275,7 +275,7 @@ class CheckingCore:
         new_path = og.PathGeometric(self.si, list(new_states))     # clones before the old states go
         del states, new_states
         data.states = []
-        path.assign(new_path)
+        write_states(path, new_path)                 # the path keeps its own si (docs/api.md)
         return True
 
     def _refuse(self, what: str) -> bool:

@@ -23,7 +23,7 @@ from ompl import geometric as og
 from ..errors import PathError
 from .spaces import angle_slots, space_name, state_reader
 
-__all__ = ["check_path_states", "read_planar_path", "path_to_array", "path_from_array"]
+__all__ = ["check_path_states", "read_planar_path", "path_to_array", "path_from_array", "write_states"]
 
 
 def _printed_dimension(path):
@@ -262,11 +262,19 @@ def path_to_array(path: og.PathGeometric, dim: int | None = None) -> NDArray[np.
     return np.array([[s[k] for k in range(dim)] for s in states], dtype=float).reshape(len(states), dim)
 
 
-def path_from_array(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeometric:
-    """A new ``og.PathGeometric`` on ``si`` through the given RealVector coordinates."""
-    path = og.PathGeometric(si)
+def path_from_array(si: ob.SpaceInformation, points: ArrayLike, *,
+                    into: og.PathGeometric | None = None) -> og.PathGeometric:
+    """A new ``og.PathGeometric`` on ``si`` through the given RealVector coordinates.
+
+    With ``into``, that path is cleared and refilled instead: each state is
+    cloned by ``into``'s own si, so the path stays on it (``path.assign``
+    would move it onto ``si``).
+    """
+    path = og.PathGeometric(si) if into is None else into
     state = cast(ob.RealVectorStateType, si.allocState())     # typed ob.State: RealVector here
     rows = np.asarray(points, dtype=float).tolist()     # Python floats: assigning numpy scalars costs more
+    if into is not None:
+        into.clear()
     if rows and len(rows[0]) == 2:
         for x, y in rows:
             state[0] = x
@@ -278,3 +286,16 @@ def path_from_array(si: ob.SpaceInformation, points: ArrayLike) -> og.PathGeomet
             state[k] = value
         path.append(state)
     return path
+
+
+def write_states(path: og.PathGeometric, new: og.PathGeometric) -> None:
+    """Make ``path`` hold ``new``'s states, each cloned by ``path``'s own si: the path stays on its si.
+
+    ``path.assign(new)`` would also move ``path`` onto ``new``'s si (OMPL's
+    ``operator=`` copies the pointer): a path made on another si than the
+    post-processor's would leave it silently. ``new`` must not hold views of
+    ``path``'s states (they are freed first).
+    """
+    path.clear()
+    for state in new.getStates():
+        path.append(state)
