@@ -674,6 +674,18 @@ def test_angles_outside_their_bounds_are_refused_without_runaway_allocation(name
     assert report["untouched"], f"{name} on {case} changed the path it refused"
 
 
+def test_a_negative_distance_is_refused_in_any_space(monkeypatch):
+    """Behind the angle rule, for spaces whose angles ptr_ompl cannot find: a motion that ``si.distance`` measures
+    negative (a 3π angle in a chain of SO(2)s) is refused by the input check itself (the angle rule is switched
+    off here, ``angle_slots`` reporting none)."""
+    from ptr_ompl.adapters import paths
+    monkeypatch.setattr(paths, "angle_slots", lambda space: [])
+    ss = _free_setup(_compound(*[(ob.SO2StateSpace(), 1.0) for _ in range(3)]))
+    path = path_of_rows(ss.getSpaceInformation(), _chain_rows())
+    with pytest.raises(PathError, match=r"the motion from state 0 to state 1 of the path measures -[\d.]+ .*never negative"):
+        paths.check_path_states(ss.getSpaceInformation(), path)
+
+
 def test_a_motion_cut_into_too_many_pieces_is_refused_not_allocated(monkeypatch):
     """The bound behind the bounds check: TautDropIn refuses a motion whose ``validSegmentCount`` exceeds
     ``MAX_SEGMENTS`` (a distance that came out wrong) instead of building its grid states (lowered here to 4)."""

@@ -85,7 +85,10 @@ def _printed_structure(path):
     ``SO2State [0.5]``, ``RealVectorState [1 2]``, ``]``), to the C++
     stdout: it is read from file descriptor 1, redirected to a temporary file
     for the call. A one-state copy is printed, so this costs the same for any
-    path length (about 0.2 ms).
+    path length (about 0.2 ms). Only compound paths pay it. What another
+    thread writes to file descriptor 1 in that window lands in the capture
+    (it is lost, and a line of it could spoil the comparison: then the path
+    is refused, never passed).
     """
     first = og.PathGeometric(path)
     first.keepBefore(first.getState(0))
