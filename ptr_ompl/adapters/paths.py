@@ -87,8 +87,8 @@ def _printed_structure(path):
     for the call. A one-state copy is printed, so this costs the same for any
     path length (about 0.2 ms). Only compound paths pay it. What another
     thread writes to file descriptor 1 in that window lands in the capture
-    (it is lost, and a line of it could spoil the comparison: then the path
-    is refused, never passed).
+    (it is lost, and a line of it could spoil the comparison: a mismatch is
+    read once more before the path is refused).
     """
     first = og.PathGeometric(path)
     first.keepBefore(first.getState(0))
@@ -134,6 +134,8 @@ def _check_structure(si, path):
     own.append(si.allocState())         # its values are never read, only their layout printed
     ours = _printed_structure(own)
     if theirs != ours:
+        theirs = _printed_structure(path)       # once more: another thread may have printed into the capture
+    if theirs != ours and theirs is not None:
         raise PathError(
             f"the path's states are laid out as {' '.join(theirs)}, but this post-processor's space "
             f"{space_name(si.getStateSpace())} lays them out as {' '.join(ours or [])} (# a value): the path "
