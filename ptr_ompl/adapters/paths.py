@@ -72,6 +72,8 @@ def _check_value_count(si, path):
 
 
 _PRINTING = threading.Lock()     # one capture of the C++ stdout at a time
+_CAPTURE = None                  # the file it is captured into, opened at the first capture
+_LAYOUTS: dict[int, tuple[object, list[str] | None]] = {}     # id(space) -> (space, its printed layout)
 _NUMBER = re.compile(r"[-+]?(?:nan|inf|\d+\.?\d*(?:e[-+]?\d+)?)", re.IGNORECASE)
 
 
@@ -85,14 +87,21 @@ def _printed_structure(path):
     ``SO2State [0.5]``, ``RealVectorState [1 2]``, ``]``), to the C++
     stdout: it is read from file descriptor 1, redirected to a temporary file
     for the call. A one-state copy is printed, so this costs the same for any
-    path length (about 0.2 ms). Only compound paths pay it. What another
+    path length (0.15-0.3 ms measured here on a loaded 2-core machine; the
+    space's own layout is printed once and kept). Only compound paths pay it. What another
     thread writes to file descriptor 1 in that window lands in the capture
     (it is lost, and a line of it could spoil the comparison: a mismatch is
     read once more before the path is refused).
     """
+    global _CAPTURE
     first = og.PathGeometric(path)
     first.keepBefore(first.getState(0))
-    with _PRINTING, tempfile.TemporaryFile() as out:
+    with _PRINTING:
+        if _CAPTURE is None:
+            _CAPTURE = tempfile.TemporaryFile()     # one file for the process: opening one costs ~0.1 ms
+        out = _CAPTURE
+        out.seek(0)
+        out.truncate()
         try:
             sys.stdout.flush()
             saved = os.dup(1)
@@ -130,9 +139,17 @@ def _check_structure(si, path):
     theirs = _printed_structure(path)
     if theirs is None:
         return
-    own = og.PathGeometric(si)
-    own.append(si.allocState())         # its values are never read, only their layout printed
-    ours = _printed_structure(own)
+    space = si.getStateSpace()
+    known = _LAYOUTS.get(id(space))
+    if known is not None and known[0] is space:
+        ours = known[1]
+    else:
+        own = og.PathGeometric(si)
+        own.append(si.allocState())         # its values are never read, only their layout printed
+        ours = _printed_structure(own)
+        if len(_LAYOUTS) >= 64:
+            _LAYOUTS.clear()
+        _LAYOUTS[id(space)] = (space, ours)     # the space is kept: its id is never another's
     if theirs != ours:
         theirs = _printed_structure(path)       # once more: another thread may have printed into the capture
     if theirs != ours and theirs is not None:
