@@ -701,12 +701,12 @@ def test_a_motion_cut_into_too_many_pieces_is_refused_not_allocated(monkeypatch)
 
 # -- 7. a path of another space with as many values ------------------------------------------------------------------
 
-@pytest.mark.parametrize("name", GENERIC)
+@pytest.mark.parametrize("name", names_and(SIMPLIFY))
 def test_a_path_of_a_compound_of_another_order_is_refused_without_a_crash(name):
     """A path in a hand-built compound (SO(2), R^2) given to a post-processor built on (R^2, SO(2)): as many
     values, another layout; ``si.distance`` on such a state crashed the interpreter. Rule: compare the spaces,
     not only the value counts, before calling into OMPL with the states: PathError. In a child process."""
-    report = child_reports("compound of another order", GENERIC)[name]
+    report = child_reports("compound of another order", names_and(SIMPLIFY))[name]
     assert report["outcome"] == "raised", f"{name}: {describe(report)}"
     assert report["path_error"], f"{name} raised {report['type']}: {report['message']}"
     assert report["untouched"], f"{name} changed the foreign path"
