@@ -40,8 +40,6 @@ file hold a list of billions of shared items).
 from __future__ import annotations
 
 import math
-import numbers
-import reprlib
 import warnings
 from pathlib import Path
 
@@ -51,6 +49,8 @@ from ..errors import MapError
 from .map_file import check_fields, check_format_version
 from .polygon_map import PolygonMap
 from .raster import RasterGrid, occupancy_to_polygons, world_to_pixel
+from .yaml_text import parse_yaml, real
+from .yaml_text import show as _show
 
 __all__ = ["MAX_PIXELS", "MAX_YAML_BYTES", "IMAGE_SUFFIXES", "YAML_SUFFIXES", "load_image_map", "read_ros_yaml",
            "read_image", "polygon_map_from_grid", "image_occupancy", "ros_occupancy", "load_image_source",
@@ -67,19 +67,6 @@ _FORMATS = {".pgm": "PPM", ".ppm": "PPM", ".png": "PNG"}   # Pillow's plugin nam
 _MODES = ("1", "L", "LA", "P", "RGB", "RGBA")
 _ROS_FIELDS = ("image", "resolution", "origin", "negate", "occupied_thresh", "free_thresh", "mode")
 _ROS_MODES = ("trinary", "scale")
-# Values in messages are shown abridged: a YAML alias ("billion laughs") can make a small file a
-# list of 9**9 shared items, whose full repr would take minutes and gigabytes.
-_REPR = reprlib.Repr()
-_REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict, _REPR.maxstring, _REPR.maxother = 2, 4, 4, 4, 60, 60
-_REPR.maxlong = 40
-
-
-def _show(value):
-    """``repr(value)``, abridged (nested, long or huge values are cut with ``...``)."""
-    try:
-        return _REPR.repr(value)
-    except ValueError:                       # an int beyond Python's digit limit for str()
-        return f"<{type(value).__name__} too large to show>"
 
 
 def read_image(path):
@@ -144,45 +131,11 @@ def ros_occupancy(pixels, *, negate=False, occupied_thresh=0.65, free_thresh=0.1
 
 
 def _real(value, what, where):
-    if isinstance(value, bool) or not isinstance(value, numbers.Real):
-        raise MapError(f"{where}: {what} {_show(value)} must be a number")
-    try:
-        value = float(value)
-    except OverflowError:
-        raise MapError(f"{where}: {what} is too large for a float") from None
-    if not math.isfinite(value):
-        raise MapError(f"{where}: {what} {value!r} must be finite")
-    return value
-
-
-def _yaml_loader():
-    """PyYAML's SafeLoader, reading ``5e-2`` and ``1e-05`` as floats as map_server's yaml-cpp does.
-
-    PyYAML follows YAML 1.1, where a float needs a dot: ``1e-05`` (how Python
-    writes 0.00001) would be the string ``'1e-05'`` and a valid ROS map refused.
-    """
-    global _LOADER
-    if _LOADER is None:
-        import re
-
-        import yaml
-
-        class Loader(yaml.SafeLoader):
-            pass
-
-        Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"),
-                                     list("-+0123456789"))
-        _LOADER = Loader
-    return _LOADER
-
-
-_LOADER = None
+    return real(value, what, where, MapError)
 
 
 def read_ros_yaml(path):
     """Parse and check a map_server YAML; returns ``(image_path, resolution, (x0, y0), negate, occ, free, mode)``."""
-    import yaml
-
     path = Path(path)
     try:
         if path.is_file() and path.stat().st_size > MAX_YAML_BYTES:
@@ -193,14 +146,7 @@ def read_ros_yaml(path):
         raise MapError(f"{path}: no such map file") from None
     except (OSError, UnicodeDecodeError) as exc:
         raise MapError(f"{path}: cannot be read as UTF-8 text ({exc})") from None
-    try:
-        data = yaml.load(text, Loader=_yaml_loader())
-    except yaml.YAMLError as exc:
-        raise MapError(f"{path}: not valid YAML ({str(exc).splitlines()[0]})") from None
-    except RecursionError:
-        raise MapError(f"{path}: nested too deeply to be a map file") from None
-    except ValueError as exc:                # PyYAML's int() beyond Python's digit limit
-        raise MapError(f"{path}: not a valid map YAML ({exc})") from None
+    data = parse_yaml(text, path, MapError, kind="map")
     if not isinstance(data, dict):
         raise MapError(f"{path}: a ROS map YAML must be a mapping of fields, not {type(data).__name__}")
     check_fields(data, path, ("image", "resolution"), needs="a ROS map YAML needs image and resolution")
