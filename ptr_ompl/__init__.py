@@ -13,7 +13,7 @@ The package is built in layers, each importing only the ones below it
 and plotting load only when imported.
 """
 
-from .errors import MapError, ParameterError, PathError, PtrOmplError, RobotError, StateSpaceError
+from .errors import MapError, MoveItError, ParameterError, PathError, PtrOmplError, RobotError, StateSpaceError
 from .algorithms import (
     Stats,
     homotopic_shortest_path,
@@ -47,7 +47,7 @@ from .postprocessors import (  # importing the package registers every post-proc
 from .version import __version__  # noqa: F401  (ptr_ompl.__version__)
 
 __all__ = [
-    "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError",
+    "PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError", "MoveItError",
     "PolygonMap", "load_map", "bundled_map_names",
     "Stats", "post_triangular_rewiring", "post_triangular_rewiring_batched",
     "PolygonValidityChecker", "PolygonMotionValidator", "make_simple_setup",

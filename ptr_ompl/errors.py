@@ -6,7 +6,7 @@ already catches ``ValueError`` keeps working. Messages name the offending
 value and the rule it broke.
 """
 
-__all__ = ["PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError"]
+__all__ = ["PtrOmplError", "MapError", "PathError", "ParameterError", "StateSpaceError", "RobotError", "MoveItError"]
 
 
 class PtrOmplError(Exception):
@@ -31,3 +31,11 @@ class ParameterError(PtrOmplError, ValueError):
 
 class RobotError(PtrOmplError, ValueError):
     """A robot scene cannot be built: a URDF file that is missing or unreadable, a start or goal configuration in collision."""
+
+
+class MoveItError(RobotError):
+    """A MoveIt planning scene or motion-plan request (or a problem set of them) that cannot be used.
+
+    The message names the file (a tar archive's member as ``archive:member``) and the field, e.g.
+    ``scene0001.yaml: world.collision_objects[2].primitives[0].dimensions: a box takes 3 values, got 2``.
+    """

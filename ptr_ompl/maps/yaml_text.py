@@ -29,7 +29,7 @@ __all__ = ["yaml_loader", "parse_yaml", "show", "real"]
 _REPR = reprlib.Repr()
 _REPR.maxlevel, _REPR.maxlist, _REPR.maxtuple, _REPR.maxdict, _REPR.maxstring, _REPR.maxother = 2, 4, 4, 4, 60, 60
 _REPR.maxlong = 40
-_LOADER: Any = None
+_LOADERS: dict[bool, Any] = {}
 
 
 def show(value: object) -> str:
@@ -53,35 +53,39 @@ def real(value: object, what: str, where: object, error: type[Exception]) -> flo
     return number
 
 
-def yaml_loader() -> Any:
+def yaml_loader(fast: bool = False) -> Any:
     """PyYAML's SafeLoader, reading ``5e-2`` and ``1e-05`` as floats as yaml-cpp does.
 
     PyYAML follows YAML 1.1, where a float needs a dot: ``1e-05`` (how Python
     writes 0.00001) would be the string ``'1e-05'`` and a valid file refused.
+    ``fast``: libyaml's parser where PyYAML was built with it (``CSafeLoader``,
+    6x faster on MotionBenchMaker's files, the same values; it refuses nesting
+    deeper than 1000 levels itself), else the pure-Python one.
     """
-    global _LOADER
-    if _LOADER is None:
-        import yaml
+    import yaml
 
-        class Loader(yaml.SafeLoader):
+    fast = bool(fast and getattr(yaml, "__with_libyaml__", False))
+    if fast not in _LOADERS:
+        class Loader(yaml.CSafeLoader if fast else yaml.SafeLoader):  # type: ignore[misc]
             pass
 
         Loader.add_implicit_resolver("tag:yaml.org,2002:float", re.compile(r"^[-+]?[0-9][0-9_]*[eE][-+]?[0-9]+$"),
                                      list("-+0123456789"))
-        _LOADER = Loader
-    return _LOADER
+        _LOADERS[fast] = Loader
+    return _LOADERS[fast]
 
 
-def parse_yaml(text: str, where: object, error: type[Exception], *, kind: str) -> Any:
+def parse_yaml(text: str, where: object, error: type[Exception], *, kind: str, fast: bool = False) -> Any:
     """The one YAML document in ``text``; ``error`` naming ``where`` when PyYAML cannot read it.
 
     ``kind`` names the file in two messages: "nested too deeply to be a {kind} file" and
-    "not a valid {kind} YAML" (an integer of more digits than Python converts).
+    "not a valid {kind} YAML" (an integer of more digits than Python converts). ``fast``: see
+    :func:`yaml_loader`.
     """
     import yaml
 
     try:
-        return yaml.load(text, Loader=yaml_loader())
+        return yaml.load(text, Loader=yaml_loader(fast))
     except yaml.YAMLError as exc:
         raise error(f"{where}: not valid YAML ({str(exc).splitlines()[0]})") from None
     except RecursionError:
