@@ -30,7 +30,7 @@ import math
 import time
 from collections.abc import Callable, Iterable, Sequence
 from pathlib import Path
-from typing import Any
+from typing import Any, Self
 
 import numpy as np
 
@@ -39,7 +39,7 @@ from ompl import base as ob
 from ..errors import RobotError
 from .base import RobotScene
 from .moveit_yaml import Primitive
-from .urdf import Srdf, check_urdf, collision_urdf, read_srdf
+from .urdf import Srdf, check_urdf, collision_urdf, read_srdf, urdf_joints
 
 __all__ = ["PybulletArm", "DEFAULT_RESOLUTION", "EE_LINK", "pybullet_modules", "format_q"]
 
@@ -75,9 +75,11 @@ class _Closed:
 class PybulletArm(RobotScene):
     """A URDF's arm in a pybullet DIRECT server (see the module's docstring); subclasses fill :meth:`_build`.
 
-    Attributes set while loading: ``urdf`` (the file), ``srdf`` (an :class:`~ptr_ompl.robots.urdf.Srdf` or
-    None), ``resolution``, ``joints`` (pybullet indices of the planned joints), ``limits`` (their
-    ``(low, high)``), ``joint_names`` (their names).
+    Attributes set while loading: ``urdf`` (the file), ``urdf_joints`` (its joints as
+    :class:`~ptr_ompl.robots.urdf.UrdfJoint`), ``srdf`` (an :class:`~ptr_ompl.robots.urdf.Srdf` or None),
+    ``resolution``, ``joint_index`` (a joint's name -> its pybullet index), ``movable`` (the movable joints'
+    indices), ``link_names`` (a link's index -> its name; -1: the base), and once :meth:`_plan` ran, ``joints``
+    (the planned joints' indices, in the state's order), ``limits`` (their ``(low, high)``), ``joint_names``.
     """
 
     units = "rad"
@@ -90,6 +92,7 @@ class PybulletArm(RobotScene):
         pb, pybullet_data = pybullet_modules()
         self.urdf = Path(pybullet_data.getDataPath()) / "franka_panda" / "panda.urdf" if urdf is None else Path(urdf)
         root = check_urdf(self.urdf)
+        self.urdf_joints = urdf_joints(root)
         self.srdf: Srdf | None = None if srdf is None else read_srdf(srdf)
         self.resolution = float(resolution)
         self._pb = pb
@@ -128,9 +131,13 @@ class PybulletArm(RobotScene):
     def _plan(self, joints: Sequence[int]) -> None:
         """Plan the joints ``joints`` (pybullet indices, in this order); set the self-collision rule."""
         self.joints = list(joints)
-        self.joint_names = tuple(self._infos[j][1].decode() for j in self.joints)
+        self.joint_names = tuple(self.joint_name(j) for j in self.joints)
         self.limits = tuple(self.joint_limits(j) for j in self.joints)
         self._exempt = self._srdf_pairs() if self.srdf is not None else self._rigid_pairs()
+
+    def joint_name(self, j: int) -> str:
+        """The URDF's name of joint ``j`` (a pybullet index)."""
+        return self._infos[j][1].decode()
 
     def joint_limits(self, j: int) -> tuple[float, float]:
         """The URDF's ``(lower, upper)`` limits of joint ``j`` (a continuous joint, which has none: ``(-pi, pi)``)."""
@@ -277,7 +284,7 @@ class PybulletArm(RobotScene):
         if pb.isConnected(self._client):
             pb.disconnect(self._client)
 
-    def __enter__(self) -> PybulletArm:
+    def __enter__(self) -> Self:
         return self
 
     def __exit__(self, *exc: object) -> None:
