@@ -189,3 +189,52 @@ def test_arm_pybullet_refuses_a_bad_seed_in_one_line():
     assert result.returncode == 2
     assert without_known_noise(result.stderr).splitlines() == [
         "arm_pybullet.py: error: seed -1 must be an integer in [0, 4294967294]"]
+
+
+MOVEIT_LINES = {
+    "lengths": re.compile(r"^length before: ([0-9.]+) rad, after: ([0-9.]+) rad$", re.MULTILINE),
+    "calls": re.compile(r"^validity calls: (\d+), time: ([0-9.]+) ms$", re.MULTILINE),
+    "own": re.compile(r"^valid under the run's checker: before (True|False), after (True|False)$", re.MULTILINE),
+    "fine": re.compile(r"^valid at 10x the resolution: before (True|False), after (True|False)$", re.MULTILINE),
+}
+
+
+def moveit_figures(*args):
+    result = run_example("moveit_scene.py", *args)
+    assert without_known_noise(result.stderr) == "", result.stderr
+    found = {name: pattern.findall(result.stdout) for name, pattern in MOVEIT_LINES.items()}
+    assert all(len(v) == 1 for v in found.values()), result.stdout
+    return result.stdout, {name: v[0] for name, v in found.items()}
+
+
+def test_moveit_scene_plans_and_shortens_one_mbm_problem():
+    stdout, figures = moveit_figures()
+    assert stdout.startswith("MotionBenchMaker box/0001: panda_spherized.urdf with panda.srdf, R^7"), stdout
+    assert "simplify_solution: TautDropIn" in stdout
+    before, after = map(float, figures["lengths"])
+    assert 0 < after <= before
+    assert int(figures["calls"][0]) > 0 and float(figures["calls"][1]) > 0
+    assert figures["own"] == ("True", "True"), stdout       # RRTConnect's path and ptr_ompl's result pass the run's checker
+
+
+def test_moveit_scene_on_the_users_own_files(tmp_path):
+    (tmp_path / "scene.yaml").write_text(
+        "world:\n  collision_objects:\n    - id: ball\n      primitives: [{type: sphere, dimensions: [0.1]}]\n"
+        "      primitive_poses: [{position: {x: 0.45, y: 0.0, z: 0.45}, orientation: {x: 0, y: 0, z: 0, w: 1}}]\n")
+    (tmp_path / "request.yaml").write_text(
+        "group_name: panda_arm\nstart_state:\n  joint_state:\n    name: [" + ", ".join(f"panda_joint{i}" for i in range(1, 8))
+        + "]\n    position: [-1.2, -0.785, 0, -2.356, 0, 1.571, 0.785]\ngoal_constraints:\n  - joint_constraints:\n"
+        + "".join(f"      - {{joint_name: panda_joint{i}, position: {v}}}\n"
+                  for i, v in enumerate((1.2, -0.785, 0, -2.356, 0, 1.571, 0.785), 1)))
+    stdout, figures = moveit_figures("--scene", str(tmp_path / "scene.yaml"), "--request", str(tmp_path / "request.yaml"),
+                                     "--seed", "2")
+    assert f"{tmp_path / 'scene.yaml'} + {tmp_path / 'request.yaml'}: panda.urdf, R^7" in stdout
+    assert float(figures["lengths"][1]) <= float(figures["lengths"][0]) and figures["own"][1] == "True"
+
+
+def test_moveit_scene_names_a_missing_file_in_one_line(tmp_path):
+    missing = tmp_path / "scene.yaml"
+    result = subprocess.run([sys.executable, str(EXAMPLES / "moveit_scene.py"), "--scene", str(missing), "--request",
+                             str(missing)], capture_output=True, text=True, timeout=TIMEOUT)
+    assert result.returncode == 2
+    assert without_known_noise(result.stderr).splitlines() == [f"moveit_scene.py: error: {missing}: no such file"]
