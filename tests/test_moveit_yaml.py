@@ -138,6 +138,8 @@ BAD_SCENES = [
     ("poses short", edit(OBJECT_POSE_SCENE, "        - {position: {x: 0.0", "        - {pos: {x: 0.0"),
      "primitive_poses[1].pos: not a field"),
     ("a typo", edit(SPHERE_SCENE, "collision_objects:", "collision_object:"), "world.collision_object: not a field"),
+    ("a long unknown key", edit(SPHERE_SCENE, "world:\n", "world:\n  ? " + "k" * 3000 + "\n  : 1\n"),
+     "world.'kkkkkkkkkkkkkkkkkkkkkkkkkkk...kkkkkkkkkkkkkkkkkkkkkkkkkkkk': not a field"),
     ("a mesh", edit(SPHERE_SCENE, "      primitives:", "      meshes: [{}]\n      primitives:"),
      "collision_objects[0].meshes: is not supported"),
     ("a removal", edit(SPHERE_SCENE, "      primitives:", "      operation: 1\n      primitives:"), "operation: 1: only ADD"),
@@ -153,7 +155,7 @@ def test_a_malformed_scene_names_the_file_and_the_field(text, expected):
         parse_scene(text, "bad_scene.yaml")
     assert isinstance(caught.value, RobotError) and isinstance(caught.value, ValueError)
     assert str(caught.value).startswith("bad_scene.yaml: ")
-    assert expected in str(caught.value)
+    assert expected in str(caught.value) and len(str(caught.value)) < 500     # a value is shown abridged
 
 
 BAD_REQUESTS = [

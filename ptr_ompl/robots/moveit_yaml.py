@@ -169,7 +169,8 @@ def _fields(value: Any, allowed: Sequence[str], where: str, field: str) -> Mappi
                                                f"{show(value)}")
     unknown = [k for k in value if k not in allowed]
     if unknown:
-        raise _fail(where, f"{field}.{unknown[0]}" if field else str(unknown[0]),
+        key = unknown[0] if isinstance(unknown[0], str) and len(unknown[0]) <= 60 else show(unknown[0])
+        raise _fail(where, f"{field}.{key}" if field else key,
                     f"not a field of MoveIt's message here (known: {', '.join(allowed)})")
     return value
 

@@ -51,3 +51,18 @@ def run_for(seconds, test):
         test()
         rounds += 1
     return rounds
+
+
+def shares(outcomes, target):
+    """``(valid share, accepted share)`` of one generator's examples so far (a loader harness's ``OUTCOMES``)."""
+    counts = outcomes[target]
+    total = counts["accepted"] + counts["refused"]
+    return (counts["must accept"] / total, counts["accepted"] / total) if total else (0.0, 0.0)
+
+
+def check_shares(outcomes, minimums):
+    """Raise AssertionError unless each generator in ``minimums`` made and loaded enough valid inputs."""
+    for target, minimum in minimums.items():
+        valid, accepted = shares(outcomes, target)
+        assert valid >= minimum and accepted >= minimum, \
+            f"{target}: {valid:.0%} valid, {accepted:.0%} accepted (minimum {minimum:.0%} each)"

@@ -43,6 +43,7 @@ from hypothesis import strategies as st
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent))     # tests/: worlds.py and fuzz/
 
+from fuzz import budget  # noqa: E402
 from fuzz.budget import EXAMPLES_PER_ROUND, fuzz_seconds, run_for  # noqa: E402
 from worlds import obstacles  # noqa: E402
 
@@ -482,19 +483,9 @@ def fuzz_ros_yaml(directory):
     return fuzz_mutated_ros_yaml
 
 
-def shares(target):
-    """(valid share, accepted share) of one generator's examples so far."""
-    counts = OUTCOMES[target]
-    total = counts["accepted"] + counts["refused"]
-    return (counts["must accept"] / total, counts["accepted"] / total) if total else (0.0, 0.0)
-
-
 def check_shares():
     """Raise AssertionError unless each generator with a minimum made and loaded enough valid maps."""
-    for target, minimum in MIN_VALID_SHARE.items():
-        valid, accepted = shares(target)
-        assert valid >= minimum and accepted >= minimum, \
-            f"{target}: {valid:.0%} valid, {accepted:.0%} accepted (minimum {minimum:.0%} each)"
+    budget.check_shares(OUTCOMES, MIN_VALID_SHARE)
 
 
 def run(seconds):
