@@ -15,7 +15,7 @@ import pytest
 
 from ompl import base as ob
 
-from ptr_ompl import MoveItError
+from ptr_ompl.errors import MoveItError
 from ptr_ompl.robots import RobotScene
 from ptr_ompl.robots.moveit_scene import MoveItScene, screen_problems
 from ptr_ompl.robots.moveit_yaml import parse_request, parse_scene

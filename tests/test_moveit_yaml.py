@@ -10,7 +10,7 @@ import tarfile
 import pytest
 import yaml
 
-from ptr_ompl import MoveItError, RobotError
+from ptr_ompl.errors import MoveItError, RobotError
 from ptr_ompl.robots.moveit_yaml import (MAX_MOVEIT_BYTES, Pose, parse_request, parse_scene, read_request,
                                          read_scene)
 

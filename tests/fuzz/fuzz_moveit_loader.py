@@ -49,7 +49,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parent.parent))     # tests/: fu
 from fuzz import budget  # noqa: E402
 from fuzz.budget import EXAMPLES_PER_ROUND, fuzz_seconds, run_for  # noqa: E402
 
-from ptr_ompl import MoveItError  # noqa: E402
+from ptr_ompl.errors import MoveItError  # noqa: E402
 from ptr_ompl.robots.moveit_yaml import MAX_COORDINATE, SHAPES, parse_request, parse_scene  # noqa: E402
 from ptr_ompl.robots.problem_set import read_problem_set  # noqa: E402
 
