@@ -1,6 +1,6 @@
 """ptr_ompl.robots.moveit_scene and .problem_set: MoveIt problems as pybullet robot scenes, on MBM's and our own files.
 
-The MotionBenchMaker data is ``shared/outside/mbm-panda`` (tests/mbm_data.py); the small scenes are
+The MotionBenchMaker data is ``shared/outside/mbm-panda`` (found by tests/worlds.py); the small scenes are
 written here, with obstacles placed where the hand is (read from pybullet by a scene with no obstacle).
 """
 
@@ -21,7 +21,7 @@ from ptr_ompl.robots.moveit_scene import MoveItScene, screen_problems
 from ptr_ompl.robots.moveit_yaml import parse_request, parse_scene
 from ptr_ompl.robots.problem_set import problem_families, read_problem_set
 
-from mbm_data import PROBLEMS, SPHERE_URDF, SRDF
+from worlds import MBM_PROBLEMS as PROBLEMS, MBM_SPHERE_URDF as SPHERE_URDF, MBM_SRDF as SRDF
 
 PANDA = f"{pybullet_data.getDataPath()}/franka_panda/panda.urdf"
 ARM = [f"panda_joint{i}" for i in range(1, 8)]

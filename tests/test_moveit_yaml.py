@@ -14,7 +14,7 @@ from ptr_ompl.errors import MoveItError, RobotError
 from ptr_ompl.robots.moveit_yaml import (MAX_MOVEIT_BYTES, Pose, parse_request, parse_scene, read_request,
                                          read_scene)
 
-from mbm_data import PROBLEMS
+from worlds import MBM_PROBLEMS as PROBLEMS
 
 HALF = math.sqrt(0.5)            # cos and sin of 45 degrees: the quaternion of 90 degrees about z is (0, 0, HALF, HALF)
 

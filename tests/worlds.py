@@ -1,8 +1,10 @@
 """The tests' one fixture module: hypothesis strategies of random worlds and valid paths in them, the OMPL set-ups
 the tests share (:func:`bounded_si`, :func:`discrete_space_information`, :func:`rrt_path`) and the properties every
-post-processor promises on any si (:func:`check_every_post_processor`)."""
+post-processor promises on any si (:func:`check_every_post_processor`), and where the MotionBenchMaker data is
+(:func:`mbm_folder`; ``MBM_PROBLEMS``, ``MBM_SPHERE_URDF``, ``MBM_SRDF``)."""
 
 import math
+from pathlib import Path
 
 import numpy as np
 from hypothesis import assume
@@ -548,3 +550,28 @@ def check_hard(kind, cases):
     :data:`NONTRIVIAL_SHARE` of ``cases``, si itself must forbid that motion."""
     blocked = blocked_count(cases)
     assert blocked >= NONTRIVIAL_SHARE * len(cases), f"{kind}: the straight motion is forbidden in {blocked}/{len(cases)}"
+
+
+# -- the MotionBenchMaker data of shared/outside/mbm-panda ----------------------------------------------------------
+
+MBM_RELATIVE = Path("shared") / "outside" / "mbm-panda"
+_MBM_FILES = {"MBM_PROBLEMS": "problems.tar.bz2", "MBM_SPHERE_URDF": "panda_spherized.urdf", "MBM_SRDF": "panda.srdf"}
+
+
+def mbm_folder() -> Path:
+    """The ``mbm-panda`` folder beside the repository, as CI lays it (``../shared``; a git worktree may sit
+    deeper, so the repository root's ancestors are searched, nearest first). AssertionError naming where it
+    was looked for: the tests that use the data fail, never skip, without it."""
+    places = [base / MBM_RELATIVE for base in Path(__file__).resolve().parent.parent.parents]
+    for place in places:
+        if (place / "problems.tar.bz2").is_file():
+            return place
+    raise AssertionError("the MotionBenchMaker data (shared/outside/mbm-panda/problems.tar.bz2) is not beside the "
+                         f"repository: looked in {', '.join(str(p) for p in places[:3])}")
+
+
+def __getattr__(name):
+    """``MBM_PROBLEMS``, ``MBM_SPHERE_URDF`` and ``MBM_SRDF``, looked up when a test imports them (PEP 562)."""
+    if name in _MBM_FILES:
+        return mbm_folder() / _MBM_FILES[name]
+    raise AttributeError(f"module 'worlds' has no attribute {name!r}")
