@@ -69,6 +69,9 @@ QUERIES = {
     # at x = 0.5), pointing in; a straight joint-space motion between the two collides
     "shelf": ((0.50, -0.20, 0.15), (0.50, 0.20, 0.45)),         # lower right -> upper left
     "shelf_top": ((0.50, 0.20, 0.15), (0.50, -0.20, 0.75)),     # lower left -> top right
+    # upper right -> upper left: across the divider only (issue 23's long tail on the arm; at the lower
+    # level, z = 0.15, the straight joint-space motion between the IK solutions is free)
+    "divider": ((0.50, -0.20, 0.45), (0.50, 0.20, 0.45)),
 }
 DEFAULT_QUERY = "shelf"
 
@@ -107,6 +110,8 @@ class PandaScene(PybulletArm):
         if query not in QUERIES:
             raise RobotError(f"query {query!r} is not one of {sorted(QUERIES)}")
         self.query = query
+        # how the command line names it (registry.make_panda's grammar); the default query goes unnamed
+        self.kind = "panda" if query == DEFAULT_QUERY else f"panda query={query}"
         self._values = (start, goal)
         super().__init__(urdf, resolution=resolution)
 
