@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 from ptr_ompl import ParameterError, PolygonMap, load_map
-from ptr_ompl.benchmark.methods import OMPL_METHODS, available_methods, check_methods, method_seed
+from ptr_ompl.benchmark.methods import OMPL_METHODS, available_methods, check_methods, default_methods, method_seed
 from ptr_ompl.benchmark.records import PathRecord, TrialRecord
 from ptr_ompl.benchmark.report import format_tables, map_targets, summarize_map
 from ptr_ompl.benchmark import run_benchmark, write_json
@@ -290,7 +290,7 @@ def test_cli_refuses_an_unwritable_output_before_running(tmp_path, capsys):
 def test_bundled_map_trial_is_valid_for_every_method():
     result = run_benchmark(["map2"], trials=1, seed=0)
     entry = result["maps"]["map2"]
-    assert list(entry["methods"])[1:] == available_methods()
+    assert list(entry["methods"])[1:] == default_methods()   # the peers run only when named
     for name, summary in entry["methods"].items():
         assert summary["valid_exact_fraction"] == 1.0 and summary["errors"] == 0, name
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6, name

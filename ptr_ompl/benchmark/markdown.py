@@ -11,7 +11,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .report import PAPER_TABLES, REFERENCE, map_targets, taut_share_text, versus_ptr
+from .report import (PAPER_TABLES, REFERENCE, map_targets, outcome_counts, pair_targets, problem_set_groups,
+                     taut_share_text, versus_ptr)
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 
@@ -136,11 +137,79 @@ def _target_rows(result):
     return rows
 
 
+def _problem_set_lines(result):
+    """A problem-set run's sections: the set, the robot model and its joint limits, the peers, the comparison per
+    family and pooled; none for a run on maps."""
+    config = result["config"]
+    if not config.get("problem_set"):
+        return []
+    families = config["families"]
+    picked = ", ".join(f"{family} ({len(names)}: {names[0]} to {names[-1]})" for family, names in families.items())
+    lines = ["", "## The problems and the robot model", "",
+             f"Problem set `{config['problem_set']}`: {picked}; every problem is one trial (its seed: the run's seed "
+             "+ its index in its family). Each problem's scene (MoveIt collision objects) and request (start joint "
+             "state, joint goal) are read by `ptr_ompl.robots.moveit_scene` (docs/moveit.md); its start and goal "
+             "are checked under the run's checker first, and a problem whose start or goal is invalid runs no trial."]
+    skipped = config.get("skipped_problems") or {}
+    if skipped:
+        lines += ["", "Problems skipped (start or goal invalid under this robot model):", ""]
+        lines += [f"* {name}: {reason}" for name, reason in skipped.items()]
+    lines += ["", f"Robot model: URDF `{config['urdf']}`" + (f", SRDF `{config['srdf']}` (its `disable_collisions` "
+              "pairs are never checked for self-collision)" if config.get("srdf") else ", no SRDF (links moving "
+              "together and neighbours in the chain are exempt from self-collision)") + ". Joint limits of the "
+              "planned joints, from that URDF (rad):", "", "| joint | lower | upper |", "|---|---:|---:|"]
+    lines += [f"| {name} | {low:g} | {high:g} |" for name, (low, high) in config["joint_limits"].items()]
+    if config.get("scene_notes"):
+        lines += ["", "The request's other joints: " + "; ".join(config["scene_notes"]) + "."]
+    peers = config.get("peers") or {}
+    if peers:
+        lines += ["", "The Python peers ran through the same counted checker, on their own copy of the same raw "
+                  "path, and their results get the same re-checks as everyone's; invalid results are reported as "
+                  "measured:", ""]
+        lines += [f"* `{name}`: {text}." for name, text in peers.items()]
+    else:
+        lines += ["", "The Python peers (pyroboplan's `shortcut_path`, pybullet_planning's `smooth_path`) did not "
+                  "run: name them in `--methods` (they need the peers extra: `pip install 'ptr-ompl[peers]'`)."]
+    methods = config["methods"][1:]
+    lines += ["", "## TautDropIn against simplifyMax, per family and pooled", "",
+              "| family | mean length | median validity calls | median time | results colliding at 10x "
+              "(TautDropIn, simplifyMax) |", "|---|---:|---:|---:|---:|"]
+    groups = [(label, outcome_counts(runs, methods)) for label, runs in problem_set_groups(result)]
+    for label, counts in groups:
+        targets = pair_targets(counts)
+        if not targets:
+            continue
+        cells = [f"{ratio:.3f}x ({'met' if met else 'NOT met'})" for ratio, met in
+                 (targets[k] for k in ("length_mean", "validity_calls_median", "time_ms_median"))]
+        (mine, theirs), met = targets["collide_10x"]
+        lines.append(f"| {label} | " + " | ".join(cells) + f" | {mine}, {theirs} ({'met' if met else 'NOT met'}) |")
+    lines += ["", "Targets: each ratio (TautDropIn / simplifyMax) <= 1, and no more TautDropIn results colliding "
+              "at 10x the resolution than simplifyMax's.", "",
+              "## Every method, per family and pooled", "",
+              "| family | method | results / trials | mean length (rad) | median validity calls | median time (ms) "
+              "| collide at 10x | invalid (run's checker) | longer than the raw path | an end moved |",
+              "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    planner = f"{config.get('planner_name', 'RRT')} (raw path)"
+    for label, counts in groups:
+        for name, c in counts.items():
+            lines.append(f"| {label} | {planner if name == 'RRT' else name} "
+                         f"| {c['results']} / {c['trials']} | {_f(c['length_mean'], '.3f')} "
+                         f"| {_f(c['validity_calls_median'], '.0f')} | {_f(c['time_ms_median'], '.1f')} "
+                         f"| {c['collide_10x']} | {c['invalid_own']} | {c['longer']} | {c['ends_moved']} |")
+    lines += ["", "The planner's row counts the trials it solved; a method's row, the paths it returned on them. "
+              "Validity calls are counted inside the run's checker (for the planner: planning). The tables below give "
+              "each family's full set of columns."]
+    return lines
+
+
 def format_markdown(result, *, command, discussion=None):
     """The results document as Markdown text."""
     config = result["config"]
+    title = (f"MotionBenchMaker problems, robot panda ({Path(config['urdf']).name})" if config.get("problem_set")
+             else f"robot {config['robot']}" if config.get("robot") else "")
+    trials = ("one trial per problem" if config.get("problem_set") else f"{config['trials']} trials per map")
     lines = [
-        "# Benchmark results" + (f": robot {config['robot']}" if config.get("robot") else ""),
+        "# Benchmark results" + (f": {title}" if title else ""),
         "",
         "Generated by",
         "",
@@ -148,7 +217,7 @@ def format_markdown(result, *, command, discussion=None):
         command,
         "```",
         "",
-        f"{config['trials']} trials per map, seed {config['seed']} (trial k uses seed {config['seed']} + k; "
+        f"{trials}, seed {config['seed']} (trial k uses seed {config['seed']} + k; "
         f"OMPL is seeded with that + 1), {config['jobs']} job(s), wall time {config['wall_time_s']:.0f} s, "
         f"ptr_ompl {config['ptr_ompl_version']}, OMPL {config['ompl_version']}, Python {config['python']}, "
         f"{config['platform']}.",
@@ -173,6 +242,7 @@ def format_markdown(result, *, command, discussion=None):
         "(what `SimpleSetup.simplifySolution()` calls) runs it to convergence (`--simplify-time` changes "
         "the budget).",
         *_robot_lines(config),
+        *_problem_set_lines(result),
         "",
         "## PTR's targets",
         "",

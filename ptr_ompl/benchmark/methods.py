@@ -1,10 +1,12 @@
 """The methods a trial can run on a raw path: which exist, how each kind is run, its seed and its budget.
 
-Two kinds today: OMPL's ``PathSimplifier`` methods (:data:`OMPL_METHODS`, by OMPL's
-names) and ptr_ompl's registered post-processors (:data:`ptr_ompl.POST_PROCESSORS`,
-which keep a :class:`~ptr_ompl.Stats` in ``last_stats``). :func:`run_method` runs
-either on a path in place; a further kind (another library's shortcutter) is one more
-name list in :func:`available_methods` and one more branch in :func:`run_method`.
+Three kinds: OMPL's ``PathSimplifier`` methods (:data:`OMPL_METHODS`, by OMPL's
+names), ptr_ompl's registered post-processors (:data:`ptr_ompl.POST_PROCESSORS`,
+which keep a :class:`~ptr_ompl.Stats` in ``last_stats``) and the shortcutters of two
+Python planning libraries (:data:`PEER_METHODS`, :mod:`ptr_ompl.robots.peers`: the
+``peers`` extra), run through the run's counted checker. :func:`run_method` runs any
+of them on a path in place. The peers run only when named (``--methods pyroboplan
+pybullet_planning``): the default methods are the other two kinds.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from ompl import geometric as og
 
 from ..errors import ParameterError
 
-__all__ = ["OMPL_METHODS", "available_methods", "check_methods", "method_seed", "budget_unit", "budget_methods",
+__all__ = ["OMPL_METHODS", "PEER_METHODS", "available_methods", "default_methods", "check_methods", "method_seed", "budget_unit", "budget_methods",
            "perturb_step", "run_method", "skip_reason"]
 
 # OMPL's PathSimplifier methods, in the order the tables list them (OMPL's names).
@@ -31,6 +33,9 @@ OMPL_METHODS = (
     "simplifyMax",
 )
 
+# the peers (ptr_ompl.robots.peers.PEERS), by the name the bench gives them
+PEER_METHODS = ("pyroboplan", "pybullet_planning")
+
 # ptr_ompl's post-processors that compute on the polygon map itself: not run outside --checker exact
 _NEED_POLYGON_MAP = ("HomotopicShortestPath",)
 
@@ -43,16 +48,22 @@ def _post_processors():
 
 
 def available_methods():
-    """Names of every post-processor a trial can run: PTR, OMPL's simplifiers, the other registered ones."""
+    """Names of every method a trial can run: PTR, OMPL's simplifiers, the other registered ones, the peers."""
+    return [*default_methods(), *PEER_METHODS]
+
+
+def default_methods():
+    """The methods a run without ``--methods`` runs: PTR, OMPL's simplifiers, the other registered ones."""
     registered = list(_post_processors())
     others = [name for name in registered if name != "PTR" and name not in OMPL_METHODS]
     return ["PTR", *OMPL_METHODS, *others]
 
 
 def check_methods(methods, known):
-    """The methods to run, in ``known``'s order; raise ParameterError naming an unknown one."""
+    """The methods to run, in ``known``'s order (None: all of them but the peers); raise ParameterError naming an
+    unknown one."""
     if methods is None:
-        return tuple(known)
+        return tuple(m for m in known if m not in PEER_METHODS)
     if isinstance(methods, str):
         methods = [methods]
     if "RRT" in methods:
@@ -101,9 +112,16 @@ def perturb_step(setup, step):
 
 
 def skip_reason(setup, name):
-    """Why ``name`` cannot run on this setup ('' when it can): HomotopicShortestPath needs a polygon map."""
+    """Why ``name`` cannot run on this setup ('' when it can): HomotopicShortestPath needs a polygon map, a peer
+    joint vectors (a RealVectorStateSpace)."""
     if name in _NEED_POLYGON_MAP and setup.mode != "exact":
         return f"{name} needs a polygon map (si from PolygonMap.simple_setup): not run with --checker {setup.mode}"
+    if name in PEER_METHODS:
+        from ompl import base as ob
+
+        space = setup.si.getStateSpace()
+        if not isinstance(space, ob.RealVectorStateSpace):
+            return f"{name} works on joint vectors (a RealVectorStateSpace), not {type(space).__name__}"
     return ""
 
 
@@ -121,13 +139,23 @@ def _ompl_call(name, setup, step, rope_delta, simplify_time):
     return lambda ps, path: getattr(ps, name)(path)
 
 
-def run_method(setup, path, name, *, step, rope_delta, simplify_time, budget=None):
+def run_method(setup, path, name, *, step, rope_delta, simplify_time, budget=None, seed=None):
     """Run method ``name`` on ``path`` in place; ``(seconds, its last_stats or None)``.
 
     ``step`` is the planner's range (None: OMPL's default), ``rope_delta`` ``ropeShortcutPath``'s delta
     (None: OMPL's default), ``simplify_time`` ``simplify``'s budget in seconds; ``budget`` the keywords of
-    a post-processor's count budget (``{"max_checks": 100}``), None for none.
+    a post-processor's count budget (``{"max_checks": 100}``), None for none; ``seed`` the seed of a peer's
+    global generators (OMPL's methods and ptr_ompl's draw from OMPL's, seeded by the caller). A peer
+    counts no motion checks of OMPL's kind: its stats are not returned (its validity calls are counted
+    by the run's checker, as everyone's).
     """
+    if name in PEER_METHODS:
+        from ..robots.peers import make_peer
+
+        peer = make_peer(name, setup.si, seed=seed)
+        start = time.perf_counter()
+        peer.shorten(path)
+        return time.perf_counter() - start, None
     if name in OMPL_METHODS:
         simplifier = og.PathSimplifier(setup.si)
         call = _ompl_call(name, setup, step, rope_delta, simplify_time)

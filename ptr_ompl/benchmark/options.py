@@ -91,6 +91,40 @@ def _budgets(budget):
     return tuple(sorted({v for v in values if v is not None})) + ((None,) if None in values else ())
 
 
+def _problem_set_options(problems, families, count, srdf, robot):
+    """``problems``, ``families``, ``count`` and ``srdf`` checked (see :class:`BenchOptions`), as a dict."""
+    if problems is None:
+        for value, flag in ((families, "--families"), (count, "--count"), (srdf, "--srdf")):
+            if value is not None:
+                raise ParameterError(f"{flag} applies to a problem set: give --problems PATH (and --robot panda)")
+        return {}
+    if robot is None or robot[0] != "panda" or len(robot) > 2:
+        given = "no --robot" if robot is None else f"--robot {' '.join(robot)}"
+        raise ParameterError(f"--problems runs MoveIt problems for an arm: give --robot panda [URDF], not {given}")
+    if isinstance(families, str):
+        families = [families]
+    if families is not None:
+        families = tuple(name for item in families for name in str(item).split(",") if name)
+        if not families:
+            raise ParameterError("--families names no family; give FAMILY[,FAMILY...] (e.g. box,table_pick)")
+    if count is not None:
+        count = _count(count, "count", 1)
+    return {"problems": str(problems), "families": families, "count": count,
+            "srdf": None if srdf is None else str(srdf)}
+
+
+def check_peers(methods):
+    """ParameterError (one line: how to get them) when a peer among ``methods`` is not installed."""
+    from .methods import PEER_METHODS
+
+    chosen = [m for m in methods if m in PEER_METHODS]
+    if chosen:
+        from ..robots.peers import check_installed
+
+        for name in chosen:
+            check_installed(name)
+
+
 @dataclass(frozen=True)
 class BenchOptions:
     """Every option of a benchmark run, checked and normalized when it is made.
@@ -106,8 +140,9 @@ class BenchOptions:
     seed : int
         First trial's seed (default 0).
     methods : sequence of str, optional
-        Post-processors to run (default: all of :func:`~ptr_ompl.benchmark.methods.available_methods`);
-        kept as a tuple in that order.
+        Post-processors to run (default: all of :func:`~ptr_ompl.benchmark.methods.default_methods`; the
+        peers of :data:`~ptr_ompl.benchmark.methods.PEER_METHODS` run when named, and need the ``peers``
+        extra); kept as a tuple in :func:`~ptr_ompl.benchmark.methods.available_methods`' order.
     jobs : int
         Worker processes (default 1: inline). Ignored when ``run_benchmark`` is given an ``executor``
         or ``dask``. The workers are spawned, so a script calling this with ``jobs > 1`` needs the
@@ -141,6 +176,17 @@ class BenchOptions:
         The count-budget values to sweep for the post-processors that take one (``max_checks``;
         TautDropIn's ``max_calls``); True: :data:`DEFAULT_BUDGETS`; None: no sweep. Kept as a
         tuple, ascending, None (unlimited) last; empty for no sweep.
+    problems : str or Path or None
+        A problem set (:mod:`ptr_ompl.robots.problem_set`: a folder of MoveIt ``sceneNNNN.yaml`` /
+        ``requestNNNN.yaml`` files, or MotionBenchMaker's ``problems.tar.bz2``), with ``robot="panda"``
+        (``"panda URDF"`` for another robot model). Each family is one "map" of the run and each of its
+        problems one trial (``trials`` does not apply); kept as a string.
+    families : str or sequence of str, optional
+        The problem set's families to run (``"box,table_pick"`` or a list; default all, sorted); a tuple.
+    count : int, optional
+        The first ``count`` problems of each family (default all).
+    srdf : str or Path or None
+        MoveIt's SRDF for a problem set: its ``disable_collisions`` pairs and groups; kept as a string.
     """
 
     trials: int = DEFAULT_TRIALS
@@ -157,6 +203,10 @@ class BenchOptions:
     robot: str | Sequence[Any] | None = None
     planner: str | None = None
     budget: bool | Sequence[int | None] | None = ()
+    problems: str | None = None
+    families: str | Sequence[str] | None = None
+    count: int | None = None
+    srdf: str | None = None
 
     def __post_init__(self) -> None:
         from ..adapters import MAX_SEED
@@ -180,6 +230,8 @@ class BenchOptions:
         checked["rope_delta"] = _rope_delta(self.rope_delta)
         checked["resolution"] = None if self.resolution is None else check_resolution(self.resolution)
         checked["keep_paths"] = bool(self.keep_paths)
+        checked.update(_problem_set_options(self.problems, self.families, self.count, self.srdf, checked["robot"]))
+        check_peers(checked["methods"])
         for name, value in checked.items():
             object.__setattr__(self, name, value)
 
@@ -187,10 +239,22 @@ class BenchOptions:
     def from_args(cls, args):
         """The options of ``ptr-ompl bench``'s parsed arguments (``--budget`` alone: the default sweep)."""
         budget = None if args.budget is None else (True if not args.budget else [*args.budget, None])
-        return cls(trials=args.trials, seed=args.seed, methods=args.methods, jobs=args.jobs, dask=args.dask,
+        problems = getattr(args, "problems", None)
+        if problems is not None and args.trials is not None:
+            raise ParameterError("--trials does not apply to --problems: each problem is one trial (--count picks "
+                                 "how many problems of each family)")
+        return cls(trials=DEFAULT_TRIALS if args.trials is None else args.trials, seed=args.seed,
+                   methods=args.methods, jobs=args.jobs, dask=args.dask,
                    time_limit=args.time_limit, rope_delta=args.rope_delta, simplify_time=args.simplify_time,
                    keep_paths=args.figures is not None, checker=args.checker, resolution=args.resolution,
-                   robot=args.robot, planner=args.planner, budget=budget)
+                   robot=args.robot, planner=args.planner, budget=budget, problems=problems,
+                   families=getattr(args, "families", None), count=getattr(args, "count", None),
+                   srdf=getattr(args, "srdf", None))
+
+    @property
+    def urdf(self):
+        """A problem set's robot model: ``--robot panda URDF``'s file, None for pybullet_data's Panda."""
+        return self.robot[1] if self.robot is not None and len(self.robot) > 1 else None
 
     def rope_delta_for(self, world, in_map):
         """``ropeShortcutPath``'s delta on ``world``: the one given, else half its step where ``in_map`` (lengths

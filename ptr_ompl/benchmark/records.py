@@ -42,6 +42,8 @@ NaN written as ``null``, the kept waypoints left out), and
         The budget sweep (``--budget``): for each method that takes a count budget, its record at
         each budget value, keyed ``"30"``, ``"100"``, ..., ``"none"`` (unlimited). Empty without
         a sweep and when the trial is not solved.
+    ``problem``
+        A problem set's problem (``family/NNNN``, e.g. ``"box/0001"``); None for a map's trial.
     ``paths``
         The points drawn for the raw path (key ``"raw"``) and for each method's result (key: its
         name; None where it made none), as lists of ``[x, y]`` (a robot's: its scene's points, an
@@ -89,6 +91,11 @@ NaN written as ``null``, the kept waypoints left out), and
     ``budget_stopped``
         ``last_stats.stopped`` is not empty: a ``max_checks``, ``max_calls`` or ``max_time``
         budget cut the run short.
+
+    Measured by the bench for a method's result (None for the raw path):
+
+    ``ends_kept``
+        The result's first and last states equal the raw path's, bit for bit.
 
 :class:`MethodError` (``error``: the exception's type and message) and :class:`MethodSkipped`
 (``skipped``: why the method cannot run here, e.g. HomotopicShortestPath without a polygon map) stand
@@ -139,6 +146,7 @@ class PathRecord:
     input_checks: int | None = None
     cache_hits: int | None = None
     budget_stopped: bool | None = None
+    ends_kept: bool | None = None
 
     @classmethod
     def from_dict(cls, data: dict[str, Any]) -> PathRecord:
@@ -189,6 +197,7 @@ class TrialRecord:
     homotopic_length: float
     methods: dict[str, Outcome] = field(default_factory=dict)
     budget: dict[str, dict[str, Outcome]] = field(default_factory=dict)
+    problem: str | None = None
     paths: dict[str, list | None] | None = None
 
     def path_record(self, method: str) -> PathRecord | None:

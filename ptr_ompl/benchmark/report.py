@@ -28,6 +28,10 @@ __all__ = [
     "versus_ptr",
     "write_csv",
     "summarize_budget",
+    "outcome_counts",
+    "pair_targets",
+    "format_problem_set",
+    "problem_set_groups",
 ]
 
 # Tables 2-5 of the paper (means over 100 trials): length in px, planning time in ms.
@@ -261,6 +265,88 @@ def summarize_map(runs, methods, optimal_length):
     }
 
 
+# A result longer than its input by more than this share (rounding of the same sum aside) is longer.
+_LONGER_TOLERANCE = 1e-12
+
+
+def outcome_counts(runs, methods):
+    """``{method: {...}}`` over ``runs`` (TrialRecords), the planner's raw paths as ``"RRT"``: ``trials`` (all),
+    ``solved`` (the planner's exact solutions), ``results`` (the method's paths), ``length_mean``,
+    ``validity_calls_median``, ``time_ms_median``, and how many results ``collide_10x`` (at resolution / 10),
+    are ``invalid_own`` (under the run's own checker), ``longer`` than the raw path or moved an end
+    (``ends_moved``)."""
+    solved = [r for r in runs if r.solved]
+    out = {}
+    for name in ("RRT", *methods):
+        records = [r.raw if name == "RRT" else r.path_record(name) for r in solved]
+        pairs = [(rec, r.raw) for rec, r in zip(records, solved) if rec is not None]
+        out[name] = {
+            "trials": len(runs),
+            "solved": len(solved),
+            "results": len(pairs),
+            "length_mean": _mean(np.array([rec.length for rec, _ in pairs], dtype=float)),
+            "validity_calls_median": _median(np.array([rec.validity_calls for rec, _ in pairs], dtype=float)),
+            "time_ms_median": _median(np.array([rec.time_ms for rec, _ in pairs], dtype=float)),
+            "collide_10x": sum(1 for rec, _ in pairs if rec.collides_10x),
+            "invalid_own": sum(1 for rec, _ in pairs if not rec.valid_own),
+            "longer": sum(1 for rec, raw in pairs if rec.length > raw.length * (1.0 + _LONGER_TOLERANCE)),
+            "ends_moved": sum(1 for rec, _ in pairs if rec.ends_kept is False),
+            "errors": sum(1 for r in solved if isinstance(r.methods.get(name), MethodError)),
+        }
+    return out
+
+
+def pair_targets(counts, method="TautDropIn", baseline="simplifyMax"):
+    """``method`` against ``baseline`` in :func:`outcome_counts`' ``counts``: ``{name: (ratio or count pair,
+    met)}`` for the mean length, median validity calls, median time (ratios, met when <= 1) and the results
+    colliding at 10x (``(method's, baseline's)``, met when no more); empty when either has no result."""
+    a, b = counts.get(method), counts.get(baseline)
+    if not a or not b or not a["results"] or not b["results"]:
+        return {}
+    out = {}
+    for key in ("length_mean", "validity_calls_median", "time_ms_median"):
+        ratio = a[key] / b[key] if b[key] else math.nan
+        out[key] = (ratio, bool(ratio <= 1.0))
+    out["collide_10x"] = ((a["collide_10x"], b["collide_10x"]), a["collide_10x"] <= b["collide_10x"])
+    return out
+
+
+def problem_set_groups(result):
+    """``[(label, runs)]``: each family of a problem-set run, then all of them pooled."""
+    groups = [(name, entry.get("runs", [])) for name, entry in result["maps"].items()]
+    if len(groups) > 1:
+        groups.append(("pooled", [run for _, runs in groups for run in runs]))
+    return groups
+
+
+def format_problem_set(result, method="TautDropIn", baseline="simplifyMax"):
+    """A problem-set run's text block: per family and pooled, every method's counts, and ``method`` against
+    ``baseline``; '' for a run on maps."""
+    if not result["config"].get("problem_set"):
+        return ""
+    methods = result["config"]["methods"][1:]
+    rows = [f"== problem set {result['config']['problem_set']}: per family and pooled ==", "",
+            f"{'family':18s}{'method':22s}{'results':>9s}{'length':>9s}{'calls med':>11s}{'ms med':>10s}"
+            f"{'10x':>6s}{'invalid':>9s}{'longer':>8s}{'ends':>6s}"]
+    for label, runs in problem_set_groups(result):
+        counts = outcome_counts(runs, methods)
+        for name, c in counts.items():
+            rows.append(f"{label:18s}{name:22s}{c['results']:>4d}/{c['trials']:<4d}{_fmt(c['length_mean'], '9.3f')}"
+                        f"{_fmt(c['validity_calls_median'], '11.0f')}{_fmt(c['time_ms_median'], '10.1f')}"
+                        f"{c['collide_10x']:>6d}{c['invalid_own']:>9d}{c['longer']:>8d}{c['ends_moved']:>6d}")
+        targets = pair_targets(counts, method, baseline)
+        if targets:
+            (length, _), (calls, _), (ms, _) = (targets[k] for k in ("length_mean", "validity_calls_median",
+                                                                    "time_ms_median"))
+            (mine, theirs), _ = targets["collide_10x"]
+            rows.append(f"{'':18s}{method} / {baseline}: length {length:.3f}x, calls {calls:.3f}x, time {ms:.3f}x, "
+                        f"10x collisions {mine} against {theirs}")
+    rows.append("  (results: paths made / trials, the planner's row: trials solved; length: mean; calls, ms: medians over the results; 10x: results "
+                "colliding at resolution / 10; invalid: under the run's own checker; longer: than the raw path; "
+                "ends: results whose first or last state moved)")
+    return "\n".join(rows)
+
+
 def map_targets(entry):
     """PTR's three targets on one map: ``{name: (measured, limit, met)}``; empty without PTR."""
     methods = entry["methods"]
@@ -473,6 +559,9 @@ def format_tables(result):
               f"simplify budget {config['simplify_time']:g} s; {where}"]
     for name, entry in result["maps"].items():
         blocks.append(format_map_tables(name, entry, planner))
+    problem_set = format_problem_set(result)
+    if problem_set:
+        blocks.append(problem_set)
     blocks.append(_LEGEND)
     return "\n\n".join(blocks)
 

@@ -11,7 +11,8 @@ From Python::
 
     from ptr_ompl.benchmark import run_benchmark, format_tables
     result = run_benchmark(["map1", "map3"], trials=20, seed=0, jobs=2)
-    for name, reason in result["config"].get("skipped_maps", {}).items():
+    for name, reason in [*result["config"].get("skipped_maps", {}).items(),
+                         *result["config"].get("skipped_problems", {}).items()]:
         print(f"skipped {name}: {reason}")
     print(format_tables(result))
 
@@ -42,6 +43,7 @@ from .options import (DEFAULT_BUDGETS, DEFAULT_CLI_JOBS, DEFAULT_ROPE_DELTA_PER_
 from .records import TrialRecord
 from .report import format_tables, summarize_budget, summarize_map, write_csv
 from .setups import CHECKERS, DEFAULT_RESOLUTION, check_resolution, lengths_in_map, make_scene, robot_config
+from .methods import PEER_METHODS
 from .trials import OMPL_METHODS, BenchMap, TrialTask, budget_methods, run_tasks
 from ..errors import ParameterError, StateSpaceError
 from ..robots import needs_map
@@ -136,16 +138,23 @@ def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **s
                              "trials=..., seed=..., ...)")
     options = BenchOptions(**settings) if options is None else replace(options, **settings)
     robot = options.robot
-    mapless = robot is not None and not needs_map(robot)
-    worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
-    # every scene is built here once, so a bad kind, argument or query fails before any trial runs; a
-    # map in which the robot has no valid start and goal (an arm that cannot reach) is reported and skipped
-    scenes, skipped = {}, {}
-    for name, world in worlds:
-        try:
-            scenes[name] = make_scene(world, robot)
-        except StateSpaceError as error:
-            skipped[name] = str(error)
+    problem_set = None
+    if options.problems is not None:
+        if maps is not None:
+            raise ParameterError("--maps does not apply to --problems: each family of the problem set is a map")
+        problem_set = ProblemSetRun(options)
+        worlds, scenes, skipped = [(family, None) for family in problem_set.families], problem_set.scenes, {}
+    else:
+        mapless = robot is not None and not needs_map(robot)
+        worlds = [(robot[0], None)] if mapless else _load_worlds(maps)
+        # every scene is built here once, so a bad kind, argument or query fails before any trial runs; a
+        # map in which the robot has no valid start and goal (an arm that cannot reach) is reported and skipped
+        scenes, skipped = {}, {}
+        for name, world in worlds:
+            try:
+                scenes[name] = make_scene(world, robot)
+            except StateSpaceError as error:
+                skipped[name] = str(error)
     if skipped and not scenes:
         raise StateSpaceError("; ".join(f"{name}: {reason}" for name, reason in skipped.items()))
     worlds = [(name, world) for name, world in worlds if name in scenes]
@@ -158,8 +167,11 @@ def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **s
     options = replace(options, resolution=check_resolution(resolution))
     in_map = {name: lengths_in_map(world, scenes[name]) for name, world in worlds}
     deltas = {name: options.rope_delta_for(world, in_map[name]) for name, world in worlds}
-    bench_maps = [BenchMap.of(name, world) for name, world in worlds]
-    tasks = [TrialTask(bench_map, k, options) for bench_map in bench_maps for k in range(options.trials)]
+    if problem_set is not None:
+        tasks = problem_set.tasks(options)
+    else:
+        bench_maps = [BenchMap.of(name, world) for name, world in worlds]
+        tasks = [TrialTask(bench_map, k, options) for bench_map in bench_maps for k in range(options.trials)]
     optimal = {name: _optimal_length(world) if in_map[name] else math.nan for name, world in worlds}
     owned_shutdown = None
     if executor is None:
@@ -175,6 +187,8 @@ def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **s
     config.update(_setup_config(options))
     config.update(robot_config(robot, options.planner, worlds, scenes, in_map, options.rope_delta, maps))
     config["skipped_maps"] = skipped
+    if problem_set is not None:
+        config.update(problem_set.config(config))
     result = {"config": config, "maps": {}}
     for name, world in worlds:
         map_runs = [r for task, r in zip(tasks, runs) if task.map.name == name]
@@ -186,6 +200,74 @@ def run_benchmark(maps=None, options=None, *, executor=None, progress=False, **s
             entry["budget"] = summarize_budget(map_runs)
         result["maps"][name] = entry
     return result
+
+
+class ProblemSetRun:
+    """A problem set as a run's maps (:class:`~ptr_ompl.benchmark.options.BenchOptions`' ``problems``): its
+    families, each a map whose trials are its problems, screened first.
+
+    Every picked problem is read (a malformed file raises MoveItError) and built once in the parent
+    process (:func:`~ptr_ompl.robots.moveit_scene.screen_problems`, under the run's URDF and SRDF):
+    a problem whose start or goal is invalid under the run's checker is reported in ``skipped`` and
+    runs no trial. ``scenes`` holds each family's first valid problem's scene (closed: what the
+    run's configuration reads of a scene, its kind, space, units and joint limits).
+    """
+
+    def __init__(self, options: BenchOptions) -> None:
+        from ..errors import MoveItError
+        from ..robots.moveit_scene import MoveItScene, screen_problems
+        from ..robots.problem_set import read_problem_set
+
+        if options.problems is None:
+            raise ParameterError("a problem-set run needs options.problems (--problems PATH)")
+        picked = read_problem_set(options.problems, families=options.families, count=options.count)
+        valid, rejected = screen_problems(picked, urdf=options.urdf, srdf=options.srdf)
+        self.skipped = {problem.name: faults[0] for problem, faults in rejected}
+        if not valid:
+            raise MoveItError(f"{options.problems}: no problem picked has a valid start and goal under this robot "
+                              f"model (first: {next(iter(self.skipped.values()))})")
+        self.picked: dict[str, list] = {}
+        for problem in picked:
+            self.picked.setdefault(problem.family, []).append(problem)
+        names = {problem.name for problem in valid}
+        self.valid = {family: [k for k, p in enumerate(problems) if p.name in names]
+                      for family, problems in self.picked.items()}
+        self.families = [family for family in self.picked if self.valid[family]]
+        self.scenes = {}
+        for family in self.families:
+            first = self.picked[family][self.valid[family][0]]
+            with MoveItScene.from_problem(first, urdf=options.urdf, srdf=options.srdf) as scene:
+                self.scenes[family] = scene
+        self.options = options
+
+    def tasks(self, options):
+        """One trial per valid problem, family by family: trial ``k`` is the family's ``k``-th picked problem."""
+        tasks = []
+        for family in self.families:
+            bench_map = BenchMap(family, None, f"problems:{family}", tuple(self.picked[family]))
+            tasks += [TrialTask(bench_map, k, options) for k in self.valid[family]]
+        return tasks
+
+    def config(self, config):
+        """The run's ``config`` entries of the problem set (over the robot's in ``config``): where it is, what was
+        picked and skipped, the robot model (URDF, SRDF, the planned joints' limits)."""
+        scene = next(iter(self.scenes.values()))
+        options = self.options
+        not_applicable = ["--maps and --trials (a problem set: each family is a map, each of its problems one trial "
+                          "with seed + its index in the family)"]
+        not_applicable += [item for item in config.get("not_applicable", []) if not item.startswith("--maps")]
+        return {
+            "robot_kind": f"panda on MoveIt problems ({scene.urdf.name})",
+            "not_applicable": not_applicable,
+            "problem_set": options.problems,
+            "families": {family: [p.name for p in self.picked[family]] for family in self.picked},
+            "count": options.count,
+            "skipped_problems": self.skipped,
+            "urdf": str(scene.urdf),
+            "srdf": options.srdf,
+            "joint_limits": {name: list(limits) for name, limits in zip(scene.joint_names, scene.limits)},
+            "scene_notes": list(scene.notes),
+        }
 
 
 def _setup_config(options):
@@ -202,6 +284,11 @@ def _setup_config(options):
     if options.budget:
         config["budgets"] = ["none" if b is None else b for b in options.budget]
         config["budget_methods"] = budget_methods(options.methods)
+    peers = [name for name in options.methods if name in PEER_METHODS]
+    if peers:
+        from ..robots.peers import PEERS
+
+        config["peers"] = {name: PEERS[name].description for name in peers}
     return config
 
 
@@ -280,7 +367,7 @@ def add_arguments(parser):
     """
     parser.add_argument("--maps", nargs="+", metavar="NAME_OR_FILE", default=None,
                         help="bundled map names or map files (default: map1 .. map4)")
-    parser.add_argument("--trials", type=int, default=DEFAULT_TRIALS, help="trials per map (default 100)")
+    parser.add_argument("--trials", type=int, default=None, help=f"trials per map (default {DEFAULT_TRIALS})")
     parser.add_argument("--seed", type=int, default=DEFAULT_SEED, help="seed of trial 0; trial k uses seed + k")
     parser.add_argument("--jobs", type=int, default=DEFAULT_CLI_JOBS,
                         help=f"worker processes (default {DEFAULT_CLI_JOBS}; 1 runs inline)")
@@ -306,6 +393,16 @@ def add_arguments(parser):
                         "(a car one map step long, turning radius in map units), arm N, panda [URDF] [query=NAME], "
                         "rod, chain N (OMPL's KinematicChainBenchmark); states checked exactly, motions by OMPL's "
                         "discrete validator")
+    parser.add_argument("--problems", metavar="PATH", default=None,
+                        help="a problem set: a folder of MoveIt sceneNNNN.yaml/requestNNNN.yaml files or "
+                        "MotionBenchMaker's problems.tar.bz2 (with --robot panda [URDF]); each family is a map, each "
+                        "problem one trial")
+    parser.add_argument("--families", nargs="+", metavar="FAMILY", default=None,
+                        help="the problem set's families to run (box,table_pick or box table_pick; default all)")
+    parser.add_argument("--count", type=int, default=None,
+                        help="the first COUNT problems of each family (default all)")
+    parser.add_argument("--srdf", metavar="FILE", default=None,
+                        help="MoveIt's SRDF for --problems: its disable_collisions pairs and groups")
     parser.add_argument("--planner", metavar="NAME", default=None,
                         help="an ompl.geometric planner (default RRT; RRTConnect, PRM, KPIECE1, BITstar, ...)")
     parser.add_argument("--budget", nargs="*", type=int, metavar="MAX_CHECKS", default=None,
@@ -374,7 +471,8 @@ def run_from_args(args):
         except ImportError:
             raise ParameterError("--figures needs matplotlib: pip install 'ptr-ompl[plot]'") from None
     result = run_benchmark(args.maps, BenchOptions.from_args(args), progress=True)
-    for name, reason in result["config"].get("skipped_maps", {}).items():
+    for name, reason in [*result["config"].get("skipped_maps", {}).items(),
+                         *result["config"].get("skipped_problems", {}).items()]:
         print(f"skipped {name}: {reason}")
     print(format_tables(result))
     try:

@@ -65,12 +65,15 @@ class BenchMap:
     ``"raster"`` for an image map), None for a robot that brings its own world (``--maps`` does not
     apply); ``key`` identifies it in a worker's cache, where the map is built once per process.
     A run's trials are (map, trial index) pairs: every trial of a map plans the same query with its
-    own seed, and the records, summaries and tables are per map.
+    own seed, and the records, summaries and tables are per map. A problem set's family is a map
+    whose ``problems`` are its picked :class:`~ptr_ompl.robots.problem_set.MoveItProblem` s: trial
+    ``k`` plans problem ``k`` (each in a scene of its own).
     """
 
     name: str
     data: dict | None
     key: str
+    problems: tuple = ()
 
     @classmethod
     def of(cls, name, world):
@@ -112,6 +115,11 @@ class TrialTask:
         """The trial's seed: the run's seed + the trial's index."""
         return self.options.seed + self.trial
 
+    @property
+    def problem(self):
+        """The problem set's problem this trial plans (a MoveItProblem), None for a map's trial."""
+        return self.map.problems[self.trial] if self.map.problems else None
+
 
 def _scene(task, world):
     """The trial's robot scene (None for the point robot), built once per process for a map and a robot."""
@@ -120,6 +128,10 @@ def _scene(task, world):
     robot = task.options.robot
     if robot is None:
         return None
+    if task.problem is not None:        # one scene per problem, closed when its trial ends
+        from ..robots.moveit_scene import MoveItScene
+
+        return MoveItScene.from_problem(task.problem, urdf=task.options.urdf, srdf=task.options.srdf)
     key = (task.map.key, robot)
     scene = _SCENE_CACHE.get(key)
     if scene is None:
@@ -136,6 +148,8 @@ class _RawPath:
     def __init__(self, setup, raw, seed, step, rope_delta, simplify_time):
         self.setup, self.raw, self.seed = setup, raw, seed
         self.step, self.rope_delta, self.simplify_time = step, rope_delta, simplify_time
+        rows = setup.to_array(raw)
+        self.ends = rows[0].tobytes(), rows[-1].tobytes()
 
     def measure(self, name, budget=None):
         """Method ``name`` (with ``budget``'s keywords) on its own copy of the raw path: its outcome, and the
@@ -155,7 +169,8 @@ class _RawPath:
         calls_before, checks_before = setup.counts()
         seconds_before = setup.checker.seconds
         elapsed, stats = run_method(setup, path, name, step=self.step, rope_delta=self.rope_delta,
-                                    simplify_time=self.simplify_time, budget=budget)
+                                    simplify_time=self.simplify_time, budget=budget,
+                                    seed=method_seed(self.seed, name))
         checker_seconds = setup.checker.seconds - seconds_before
         calls_after, checks_after = setup.counts()
         if checks_before is not None:
@@ -170,6 +185,7 @@ class _RawPath:
         rows = setup.to_array(path)
         record = _path_record(setup, path, rows, 1000.0 * elapsed, 1000.0 * checker_seconds, checks,
                               calls_after - calls_before)
+        record.ends_kept = len(rows) > 0 and (rows[0].tobytes(), rows[-1].tobytes()) == self.ends
         if stats is not None:
             record.input_checks = int(stats.input_checks)
             record.cache_hits = int(stats.extras.cache_hits) if isinstance(stats.extras, DropInCounts) else None
@@ -222,12 +238,23 @@ def _taut_string_length(world, xy):
 def _run_trial(task):
     from ompl import util as ou
 
-    from .setups import BenchSetup, lengths_in_map, make_planner, planner_range, solve
-
-    options = task.options
     ou.setLogLevel(ou.LogLevel.LOG_WARN)
     world = task.map.world()
     scene = _scene(task, world)
+    if task.problem is None:
+        return _plan_and_measure(task, world, scene)
+    try:
+        record = _plan_and_measure(task, world, scene)
+    finally:
+        scene.close()
+    record.problem = task.problem.name
+    return record
+
+
+def _plan_and_measure(task, world, scene):
+    from .setups import BenchSetup, lengths_in_map, make_planner, planner_range, solve
+
+    options = task.options
     seed_ompl(task.seed)
     setup = BenchSetup(world, options.checker, options.resolution, scene)
     ss, si = setup.ss, setup.si

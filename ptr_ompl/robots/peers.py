@@ -52,7 +52,8 @@ from ..adapters import path_from_array, path_to_array
 from ..algorithms.stats import Stats
 from ..errors import ParameterError, PathError, StateSpaceError
 
-__all__ = ["PEERS", "Peer", "PyroboplanShortcut", "PybulletPlanningSmooth", "make_peer", "PEERS_EXTRA"]
+__all__ = ["PEERS", "Peer", "PyroboplanShortcut", "PybulletPlanningSmooth", "make_peer", "check_installed",
+           "PEERS_EXTRA"]
 
 PEERS_EXTRA = "pip install 'ptr-ompl[peers]'"
 
@@ -95,6 +96,10 @@ class Peer:
 
     name = ""
     function = ""
+    module = ""                 # the module holding ``function``, imported when the peer is made
+    package = ""                # how the error names what is missing
+    #: what runs, in one line, for a results page (the resolution is the run's)
+    description = ""
 
     def __init__(self, si: ob.SpaceInformation, *, seed: int | None = None) -> None:
         space = si.getStateSpace()
@@ -108,8 +113,9 @@ class Peer:
         self.last_stats = Stats(method=self.name)
         self._module = self._load()
 
-    def _load(self):
-        raise NotImplementedError
+    @classmethod
+    def _load(cls):
+        return _import(cls.module, cls.package)
 
     def settings(self) -> dict:
         """The settings the peer runs with: its library's defaults, and the run's resolution."""
@@ -156,10 +162,14 @@ class PyroboplanShortcut(Peer):
 
     name = "pyroboplan"
     function = "pyroboplan.planning.path_shortcutting.shortcut_path"
+    module = "pyroboplan.planning.path_shortcutting"
+    package = "pyroboplan (shortcut_path)"
     MAX_ITERS = 100                 # shortcut_path's default
-
-    def _load(self):
-        return _import("pyroboplan.planning.path_shortcutting", "pyroboplan (shortcut_path)")
+    description = (f"`{function}(model, collision_model, q_path, max_iters={MAX_ITERS}, max_step_size=the run's "
+                   "longest valid segment)` (pyroboplan 1.3.1's defaults otherwise); its "
+                   "`check_collisions_along_path` is routed through the run's counted checker, testing its states in "
+                   "its order and stopping at the first collision as its own does (no pinocchio model is built); "
+                   "it is given a copy of the path")
 
     def settings(self) -> dict:
         return {"max_iters": self.MAX_ITERS, "max_step_size": self.resolution,
@@ -186,9 +196,11 @@ class PybulletPlanningSmooth(Peer):
 
     name = "pybullet_planning"
     function = "pybullet_planning.motion_planners.smoothing.smooth_path"
-
-    def _load(self):
-        return _import("pybullet_planning.motion_planners.smoothing", "pybullet_planning (smooth_path)")
+    module = "pybullet_planning.motion_planners.smoothing"
+    package = "pybullet_planning (smooth_path)"
+    description = (f"`{function}(path, extend_fn, collision_fn)` under its defaults (max_smooth_iterations=50, "
+                   "distance = the number of extend states); `extend_fn` is its `get_extend_fn` rule with the run's "
+                   "longest valid segment as every joint's resolution, `collision_fn` the run's counted checker")
 
     def settings(self) -> dict:
         return {"max_smooth_iterations": 50, "extend_fn": f"get_extend_fn's rule, resolution {self.resolution:.6g} "
@@ -220,6 +232,13 @@ class PybulletPlanningSmooth(Peer):
 
 #: The peers by the name the bench gives them: ``PEERS[name](si, seed=...)``.
 PEERS: dict[str, type[Peer]] = {"pyroboplan": PyroboplanShortcut, "pybullet_planning": PybulletPlanningSmooth}
+
+
+def check_installed(name: str) -> None:
+    """ParameterError for an unknown peer, or one whose library is not installed (one line: the extra to get)."""
+    if name not in PEERS:
+        raise ParameterError(f"unknown peer {name!r}; choose from {', '.join(PEERS)}")
+    PEERS[name]._load()
 
 
 def make_peer(name: str, si: ob.SpaceInformation, *, seed: int | None = None) -> Peer:
