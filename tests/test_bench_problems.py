@@ -77,6 +77,9 @@ def test_the_run_names_the_robot_model_and_its_joint_limits(problem_run):
     assert "* table_pick/0001: " in page and "## TautDropIn against simplifyMax, per family and pooled" in page
     assert "| box | TautDropIn | 2 / 2 |" in page
     assert "name them in `--methods`" in page                    # the peers did not run: how to get them
+    worst = problem_run["maps"]["box"]["methods"]["TautDropIn"]["versus_simplifyMax"]["worst_problem"]
+    assert worst in ("box/0001", "box/0002")
+    assert "| box | TautDropIn | 2 | " in page and f"| {worst} |" in page  # the per-trial table names the problem
     assert "problem set" in format_tables(problem_run)
 
 

@@ -12,7 +12,7 @@ import math
 from pathlib import Path
 
 from .report import (PAPER_TABLES, REFERENCE, map_targets, outcome_counts, pair_targets, problem_set_groups,
-                     taut_share_text, versus_ptr)
+                     taut_share_text, versus_ptr, versus_reference)
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 
@@ -196,6 +196,22 @@ def _problem_set_lines(result):
                          f"| {c['results']} / {c['trials']} | {_f(c['length_mean'], '.3f')} "
                          f"| {_f(c['validity_calls_median'], '.0f')} | {_f(c['time_ms_median'], '.1f')} "
                          f"| {c['collide_10x']} | {c['invalid_own']} | {c['longer']} | {c['ends_moved']} |")
+    lines += ["", f"## Per trial against {REFERENCE}, per family and pooled", "",
+              f"On the same raw path (what one user gets, not the mean): each method's length / {REFERENCE}'s, its "
+              "mean, 95th percentile and maximum, the problem of the maximum, and the median per-trial ratio of "
+              "validity calls and of time:", "",
+              f"| family | method | trials | length / {REFERENCE}, mean | p95 | max | worst problem "
+              f"| calls / {REFERENCE}, median | time / {REFERENCE}, median |",
+              "|---|---|---:|---:|---:|---:|---|---:|---:|"]
+    for label, runs in problem_set_groups(result):
+        solved = [run for run in runs if run.solved]
+        for name in methods:
+            v = None if name == REFERENCE else versus_reference(solved, name)
+            if v is not None:
+                lines.append(f"| {label} | {name} | {v['trials']} | {_f(v['length_ratio_mean'], '.3f')} "
+                             f"| {_f(v['length_ratio_p95'], '.3f')} | {_f(v['length_ratio_max'], '.3f')} "
+                             f"| {v['worst_problem']} | {_f(v['calls_ratio_median'], '.2f')} "
+                             f"| {_f(v['time_ratio_median'], '.2f')} |")
     lines += ["", "The planner's row counts the trials it solved; a method's row, the paths it returned on them. "
               "Validity calls are counted inside the run's checker (for the planner: planning). The tables below give "
               "each family's full set of columns."]

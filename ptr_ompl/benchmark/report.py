@@ -194,7 +194,7 @@ REFERENCE = "simplifyMax"      # the per-trial comparison's reference: OMPL's st
 
 
 def _ratios(solved, name, key, reference=REFERENCE):
-    """Per solved trial where both made a path: (trial, ``name``'s ``key`` / the reference's ``key``)."""
+    """Per solved trial where both made a path: (its TrialRecord, ``name``'s ``key`` / the reference's ``key``)."""
     out = []
     for run in solved:
         mine, theirs = run.path_record(name), run.path_record(reference)
@@ -203,7 +203,7 @@ def _ratios(solved, name, key, reference=REFERENCE):
         a, b = getattr(mine, key), getattr(theirs, key)
         if a is None or b is None or not (math.isfinite(a) and math.isfinite(b)) or b <= 0:
             continue
-        out.append((run.trial, a / b))
+        out.append((run, a / b))
     return out
 
 
@@ -211,8 +211,9 @@ def versus_reference(solved, name, reference=REFERENCE):
     """Per-trial ratios of ``name`` to ``reference`` on the same raw path: what one user sees, not the mean.
 
     ``{"trials", "length_ratio_mean", "length_ratio_p95", "length_ratio_max", "worst_trial",
-    "calls_ratio_median", "time_ratio_median"}`` (lengths: the worst trial is the one of the largest
-    length ratio; p95: numpy's linear percentile), or None where no trial has both paths.
+    "worst_problem", "calls_ratio_median", "time_ratio_median"}`` (lengths: the worst trial is the one of
+    the largest length ratio, ``worst_problem`` its problem-set problem, None on a map; p95: numpy's
+    linear percentile), or None where no trial has both paths.
     """
     lengths = _ratios(solved, name, "length", reference)
     if not lengths:
@@ -227,7 +228,8 @@ def versus_reference(solved, name, reference=REFERENCE):
         "length_ratio_mean": _mean(values),
         "length_ratio_p95": float(np.percentile(values, 95)),
         "length_ratio_max": float(values.max()),
-        "worst_trial": int(worst[0]),
+        "worst_trial": int(worst[0].trial),
+        "worst_problem": worst[0].problem,
         "calls_ratio_median": _median(calls),
         "time_ratio_median": _median(times),
     }
