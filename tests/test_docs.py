@@ -169,11 +169,18 @@ def test_every_subcommand_has_a_section_in_the_cli_doc(command):
     assert re.search(rf"^## `ptr-ompl {command}`$", CLI, flags=re.M), f"docs/cli.md has no section for {command}"
 
 
-@pytest.mark.parametrize("doc", ["api.md", "cli.md"])
+MARKDOWN = sorted(DOCS.glob("*.md")) + [DOCS.parent / "README.md"]
+LINK = re.compile(r"\]\((?!https?:|mailto:)([\w./-]*?)(?:#([\w-]+))?\)")
+
+
+@pytest.mark.parametrize("doc", MARKDOWN, ids=lambda p: p.name)
 def test_links_within_the_docs_resolve(doc):
-    text = (DOCS / doc).read_text(encoding="utf-8")
-    for target, anchor in re.findall(r"\]\(([\w.]*)#([\w-]+)\)", text):
-        linked = text if target in ("", doc) else (DOCS / target).read_text(encoding="utf-8")
-        assert anchor in anchors(linked), f"{doc}: link to {target}#{anchor} has no such heading"
-    for target in re.findall(r"\]\(([\w.]+\.md)\)", text):
-        assert (DOCS / target).is_file(), f"{doc}: link to missing {target}"
+    # every relative link of every page (hyphenated names and folders too) names a file there, and a heading
+    # in it where it names one
+    text = re.sub(r"```.*?```", "", doc.read_text(encoding="utf-8"), flags=re.S)    # code is not prose
+    for target, anchor in LINK.findall(text):
+        linked = doc if target in ("", doc.name) else (doc.parent / target)
+        assert linked.exists(), f"{doc.name}: link to missing {target}"
+        if anchor and linked.suffix == ".md":
+            assert anchor in anchors(linked.read_text(encoding="utf-8")), \
+                f"{doc.name}: link to {target}#{anchor} has no such heading"
