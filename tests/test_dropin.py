@@ -686,6 +686,70 @@ def test_the_nonmetric_schedule_drops_the_dear_steps():
     assert out != runs["metric"][0]
 
 
+def _corridor_run(free, schedule=METRIC, count=None):
+    """TautDropIn on test_pure_on_a_corridor's path with the checker ``free``: (result, first pass, stats, count)."""
+    count = count or (lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1)))
+    pts = [(1.0, 1.0), (1.0, 9.0), (5.0, 9.5), (9.0, 9.0), (9.0, 1.0)]
+    stats = Stats()
+    out = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=stats, schedule=schedule)
+    first = taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s,
+                        schedule=dataclasses.replace(schedule, max_sweeps=0, long_tests=0))
+    return out, first, stats, count
+
+
+def _walks_free(out, free, count):
+    return all(free(_lin(a, b, j / count(a, b))) for a, b in zip(out[:-1], out[1:]) for j in range(count(a, b) + 1))
+
+
+def _states_before_the_gate(count=None):
+    """The corridor's run on its wall alone: the states it tests, the ones tested before step 5, and its result."""
+    seen = []
+
+    def record(p):
+        seen.append(p)
+        return _CORRIDOR_WALL(p)
+
+    out, _, stats, count = _corridor_run(record, count=count)
+    before = stats.validity_calls - stats.extras.phase_calls["gate"]
+    return seen[:before], seen[before:stats.validity_calls], out, count
+
+
+_CORRIDOR_WALL = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)        # noqa: E731
+
+
+@pytest.mark.parametrize("which", [0, -1])
+def test_the_final_gate_keeps_the_cuts_that_pass(which):
+    """A planted checker refuses one state that only the final gate's walk of a late piece tests (its states are
+    the motion's grid states up to rounding): the result keeps every other cut, shorter than the first pass
+    (step 2's path) and valid. The old gate returned the first pass (22.6 against 17.4: checked)."""
+    _, gate_states, unplanted, _ = _states_before_the_gate()
+    assert gate_states                                   # the gate walks states of its own here
+    planted = gate_states[which]
+    free = lambda p: _CORRIDOR_WALL(p) and p != planted          # noqa: E731
+    out, first, stats, count = _corridor_run(free)
+    length = lambda q: sum(math.dist(q[i], q[i + 1]) for i in range(len(q) - 1))   # noqa: E731
+    assert _walks_free(out, free, count) and out[0] == first[0] and out[-1] == first[-1]
+    assert length(out) < length(first) - 1.0
+    assert length(out) <= length(unplanted) + 1e-9
+    assert stats.extras.gate_splits >= 1 and not stats.extras.fallback
+
+
+def test_the_final_gate_gives_a_refused_step_back_to_the_first_pass():
+    """Where a refused piece cannot be split (a segment count of at least 2 for one grid step, and a checker that
+    refuses every state first tested in step 5), the gate gives the stretch back to step 2's path: valid, never
+    longer than it."""
+    count = lambda a, b: max(2, math.ceil(math.dist(a, b) / 0.1))          # noqa: E731
+    before, gate_states, _, _ = _states_before_the_gate(count)
+    known = set(before)
+    assert gate_states and not known.issuperset(gate_states)
+    free = lambda p: _CORRIDOR_WALL(p) and p in known                       # noqa: E731
+    out, first, stats, _ = _corridor_run(free, count=count)
+    length = lambda q: sum(math.dist(q[i], q[i + 1]) for i in range(len(q) - 1))   # noqa: E731
+    assert stats.extras.gate_restores >= 1
+    assert _walks_free(out, free, count)
+    assert length(out) <= length(first) + 1e-9
+
+
 def test_a_distance_without_the_triangle_inequality_never_lengthens():
     """Squared Euclidean distance: a straight jump over three collinear states is longer (4 > 1 + 1) than the
     states it replaces; the result is the input, unchanged, never a longer path."""

@@ -32,8 +32,12 @@ same names):
    calls): a free one leaves the homotopy class that the input and the
    greedy jumps stayed in (an RRT path around the far side of an obstacle);
    then step 3 again.
-5. **Final gate.** The pieces the path keeps are tested (cache hits, up to
-   rounding); if one fails, the path of step 2 is returned.
+5. **Final gate.** The pieces the path keeps are tested (their own walks:
+   the motion's grid states up to rounding). A refused piece is split at its
+   motion's middle grid state and the halves tested again; a refused piece
+   of one grid step gives way to the stretch of step 2's path between the
+   nearest states both paths share. Every cut that passes is kept; the
+   result is never longer than the path of step 2.
 
 In steps 2 and 3 every motion limited by a blocked one backs off by the
 standoff (:mod:`.standoff`, the safety rule). ``recheck`` > 1 adds a walk on
@@ -107,15 +111,15 @@ class Shortcutter:
             self._tally("jumps")
             return points                            # the input, unchanged (nothing verified beyond its states)
         self._tally("jumps")
-        base = list(self.path.states)
-        if path_length(base, distance) > input_length:
+        base = SegmentPath(list(self.path.states), list(self.path.segs))     # the first pass, every motion tested
+        if base.length(distance) > input_length:
             # A jump a -> c is no longer than a -> b -> c wherever the triangle inequality holds in the path's
             # direction (R^n, SE(2), and Dubins too: the curve through b is one way from a to c); the guard
             # stands for a space whose distance breaks it: the input is returned, never a longer path.
             self.counts.fallback = True
             return points
         try:
-            self.corner_cuts(path_length(base, distance))
+            self.corner_cuts(base.length(distance))
             if self.schedule.long_tests and self.long_shortcuts():
                 self.corner_cuts(self.path.length(distance))
         except Exhausted:
@@ -442,26 +446,54 @@ class Shortcutter:
     # -- 5. final gate ------------------------------------------------------------------------------------
 
     def final_gate(self, base):
-        """Step 5: test the pieces the path keeps, whatever the budget; the path, or ``base`` if one fails.
+        """Step 5: test the pieces the path keeps, whatever the budget, and keep every cut that passes; the path.
 
-        A piece that is not a whole tested motion is tested as OMPL would
-        test it (mostly cache hits, up to rounding). Never longer than
-        ``base`` (the path of step 2); the start and goal are the input's.
+        ``base`` is the path of step 2 (a :class:`~.path.SegmentPath` whose
+        every segment was walked as its own motion). A piece that is not a
+        whole tested motion (the cuts leave them) is tested as OMPL would
+        test it: on states of its own, equal to its motion's grid states up
+        to rounding. A refused piece is split at its motion's middle grid
+        state (on the same tested motion: no longer, a new state) and both
+        halves tested again; a refused piece of one grid step gives way to
+        ``base``'s stretch between the nearest states the path still shares
+        with ``base`` (valid, and no longer: the cuts inside a stretch only
+        shortened it). The result is never longer than ``base``; the start
+        and goal are the input's.
         """
-        walker, distance = self.walker, self.distance
+        walker, distance, interpolate, counts = self.walker, self.distance, self.interpolate, self.counts
         states, segs = self.path.states, self.path.segs
         walker.under_budget = False
-        for k in range(len(states) - 1):
-            if not segs[k].whole:
-                x = states[k + 1]
-                if not (walker.valid(x) and walker.motion(states[k], x)[0]):
-                    self.counts.fallback = True
-                    self._tally("gate")
-                    return base
+        tested = {id(seg) for seg in base.segs}      # walked as their own motions by the jumps
+        shared = {id(x): u for u, x in enumerate(base.states)}
+        k = 0
+        while k < len(segs):
+            seg = segs[k]
+            if seg.whole or id(seg) in tested or (walker.valid(states[k + 1])
+                                                   and walker.motion(states[k], states[k + 1])[0]):
+                k += 1
+            elif seg.pieces > 1:
+                # its own walk refused it (states off the motion's by rounding, or another segment count):
+                # the two halves lie on the same tested motion, and one grid step walks its end state only
+                counts.gate_splits += 1
+                m = (seg.i0 + seg.i1) // 2
+                states.insert(k + 1, seg.state(m, interpolate))
+                segs[k:k + 1] = [seg.piece(seg.i0, m), seg.piece(m, seg.i1)]
+            else:
+                counts.gate_restores += 1
+                i, j = k, k + 1
+                while id(states[i]) not in shared:
+                    i -= 1
+                while id(states[j]) not in shared:
+                    j += 1
+                u, w = shared[id(states[i])], shared[id(states[j])]
+                states[i + 1:j] = base.states[u + 1:w]
+                segs[i:j] = base.segs[u:w]
+                k = i + (w - u)                      # base's segments: tested
         self._tally("gate")
         out = list(states)
-        if path_length(out, distance) > path_length(base, distance):
-            return base
+        if path_length(out, distance) > base.length(distance):
+            counts.fallback = True
+            out = list(base.states)
         out[0], out[-1] = self.points[0], self.points[-1]
         return out
 
