@@ -1,0 +1,241 @@
+"""TautDropIn's worst trials against simplifyMax, and two leads of issue 23 measured as variants.
+
+``python -m studies.dropin_tails [--variants NAME ...] -- BENCH-ARGS ...`` runs ``ptr-ompl bench
+BENCH-ARGS --methods TautDropIn VARIANTS simplifyMax --jobs 1`` in this process (the variants are
+registered here, never in the package) and prints, over every solved trial of every map, each method's
+per-trial length ratio to simplifyMax on the same raw path (mean, 95th percentile, maximum, the worst
+trials) and its median per-trial ratio of validity calls, plus the results colliding at 10x. Variants:
+
+* ``round2``: a second run of TautDropIn over its own result when the first gained more than
+  ``ROUND2_GAIN`` of the length (a second round of steps 2-4 over the cut path; its walker starts
+  with an empty cache, so its calls are an upper bound of an in-place second round);
+* ``partial``: OMPL's ``partialShortcutPath`` after TautDropIn (shortcuts that move one coordinate
+  between two points of the path, V. Hartmann et al. 2023 found them to pay most in joint spaces);
+* ``then-simplifyMax`` (diagnosis): simplifyMax over TautDropIn's result;
+* ``both-ways`` (diagnosis): TautDropIn over the path and over the reversed path, the shorter;
+* ``FIELD=VALUE,...``: the METRIC schedule with those fields changed (``standoff=1.0``);
+* ``steps``: TautDropIn unchanged, with the length after each step recorded (the jumps, the cuts
+  and long shortcuts), printed for the worst trials: which step left the length on the table.
+
+Example: ``python -m studies.dropin_tails --variants round2 partial -- --robot panda --planner
+RRTConnect --trials 15 --seed 0``.
+
+What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-simplifyMax``):
+
+* ``-- --robot chain 10 --trials 10 --seed 0 --time-limit 10`` (RRT; 6 of 10 solved): TautDropIn's
+  per-trial ratio mean 1.007, p95 1.148, max 1.194 (trial 0: 48.65 rad against simplifyMax's 40.7) at
+  0.68x its calls. The tail is step 2's: trial 0's jumps left 63.9 of the input's 87.4 rad (the others
+  42-49), and the cuts, local by design, took it to 48.65; the long shortcuts (>= 5% between vertices)
+  found nothing. A second round over the cut path (``round2``) removes it: mean 0.937, max 1.000, at
+  0.98x simplifyMax's calls (an upper bound: its walker starts with an empty cache) and 1.69x its time;
+  ``partial`` gives max 1.132 at 0.73x; simplifyMax after TautDropIn max 1.107 at 1.50x.
+* ``-- --robot panda query=divider --planner RRTConnect --trials 15 --seed 0``: mean 0.923, p95 1.015,
+  max 1.049 (trial 10: input 14.26, jumps 9.02, cuts 6.34 rad) at 0.77x the calls; 10x collisions 1
+  against simplifyMax's 4. ``round2`` mean 0.918, max 1.039 at 1.09x the calls (10x: 3); ``partial`` max
+  1.047 at 0.83x; simplifyMax after TautDropIn max 1.049: trial 10's result is a local minimum that
+  simplifyMax's own shortcuts cannot leave either, reached through other jumps than simplifyMax's route.
+* So the tails come from step 2 (the jumps commit to a route early), not from the cuts or the gate; of the
+  leads, only a second round pays on the chain, and it costs calls on the arm. Cut lengths by
+  ``si.distance`` in spaces without a metric were not measured here.
+"""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import json
+import statistics
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+from ompl import geometric as og
+
+from ptr_ompl import cli
+from ptr_ompl.algorithms.taut_dropin import shortcutter
+from ptr_ompl.postprocessors import TautDropIn, dropin, register_post_processor
+
+ROUND2_GAIN = 0.1          # a second round only where the first shortened the path by more than this share
+REFERENCE = "simplifyMax"
+
+STEP_LENGTHS: list[dict] = []          # per TautDropIn call of the 'steps' variant: the length after each step
+
+
+def _length(si, states):
+    return sum(si.distance(a, b) for a, b in zip(states[:-1], states[1:]))
+
+
+class _Round2(TautDropIn):
+    name = "TautDropIn+round2"
+
+    def shorten_states(self, core, states):
+        out = super().shorten_states(core, states)
+        before, after = _length(self.si, states), _length(self.si, out)
+        if before - after > ROUND2_GAIN * before and len(out) > 2:
+            again = super().shorten_states(core, out)
+            if _length(self.si, again) < after:
+                return again
+        return out
+
+
+def _then_ompl(si, out, simplify):
+    """``simplify(path)`` (an ``og.PathSimplifier`` method) over the states ``out``; ``out`` unless it got shorter."""
+    path = og.PathGeometric(si, list(out))
+    simplify(og.PathSimplifier(si), path)
+    n = path.getStateCount()
+    if path.length() >= _length(si, out) or n < 2:
+        return out
+    middle = [si.cloneState(path.getState(i)) for i in range(1, n - 1)]
+    del path
+    return [out[0], *middle, out[-1]]
+
+
+class _Partial(TautDropIn):
+    name = "TautDropIn+partial"
+
+    def shorten_states(self, core, states):
+        return _then_ompl(self.si, super().shorten_states(core, states), og.PathSimplifier.partialShortcutPath)
+
+
+class _ThenSimplifyMax(TautDropIn):
+    """Diagnosis only: simplifyMax over TautDropIn's result (what the random shortcuts still find)."""
+
+    name = "TautDropIn+simplifyMax"
+
+    def shorten_states(self, core, states):
+        return _then_ompl(self.si, super().shorten_states(core, states), og.PathSimplifier.simplifyMax)
+
+
+class _BothWays(TautDropIn):
+    """Diagnosis: TautDropIn forwards and over the reversed path (its greedy jumps from the goal), the shorter."""
+
+    name = "TautDropIn+both-ways"
+
+    def shorten_states(self, core, states):
+        out = super().shorten_states(core, states)
+        if not self.traits.symmetric_distance:
+            return out
+        back = super().shorten_states(core, states[::-1])[::-1]
+        return back if _length(self.si, back) < _length(self.si, out) else out
+
+
+class _Steps(TautDropIn):
+    name = "TautDropIn+steps"
+
+    def shorten_states(self, core, states):
+        si = self.si
+        record = {"input": _length(si, states)}
+        original = shortcutter.Shortcutter.final_gate
+
+        def gate(runner, base):
+            record["jumps"] = base.length(si.distance)
+            record["cuts"] = runner.path.length(si.distance)
+            return original(runner, base)
+
+        shortcutter.Shortcutter.final_gate = gate
+        try:
+            out = super().shorten_states(core, states)
+        finally:
+            shortcutter.Shortcutter.final_gate = original
+        record["out"] = _length(si, out)
+        STEP_LENGTHS.append(record)
+        return out
+
+
+def schedule_variant(text):
+    """A TautDropIn whose METRIC schedule has the fields ``text`` gives (``"standoff=1.0,long_gain=0.01"``)."""
+    changes = {}
+    for item in text.split(","):
+        key, _, value = item.partition("=")
+        kind = type(getattr(dropin.METRIC, key))
+        changes[key] = value == "True" if kind is bool else kind(value)
+
+    class _Scheduled(TautDropIn):
+        name = f"TautDropIn[{text}]"
+
+        def shorten_states(self, core, states):
+            saved = dropin.METRIC
+            dropin.METRIC = dataclasses.replace(saved, **changes)
+            try:
+                return super().shorten_states(core, states)
+            finally:
+                dropin.METRIC = saved
+
+    return _Scheduled
+
+
+VARIANTS = {"round2": _Round2, "partial": _Partial, "steps": _Steps, "then-simplifyMax": _ThenSimplifyMax,
+            "both-ways": _BothWays}
+
+
+def summarize(result, methods):
+    """Per method: (trials, mean, p95, max of the per-trial length ratio, median calls ratio, 10x collisions, worst)."""
+    rows = {}
+    for name in methods:
+        ratios, calls, worst, c10 = [], [], [], 0
+        for map_name, entry in result["maps"].items():
+            for run in entry["runs"]:
+                got, ref = run["methods"].get(name), run["methods"].get(REFERENCE)
+                if not run.get("solved") or not got or not ref or "length" not in got or "length" not in ref:
+                    continue
+                ratios.append(got["length"] / ref["length"])
+                calls.append(got["validity_calls"] / max(1, ref["validity_calls"]))
+                worst.append((ratios[-1], map_name, run["trial"], run["seed"]))
+                c10 += bool(got.get("collides_10x"))
+        if not ratios:
+            continue
+        p95 = float(np.percentile(ratios, 95))           # numpy's linear percentile, as the bench's report
+        rows[name] = (len(ratios), statistics.mean(ratios), p95, max(ratios), statistics.median(calls), c10,
+                      sorted(worst)[-3:])
+    return rows
+
+
+def worst_trials(result, methods, count=3):
+    """TautDropIn's ``count`` worst trials against the reference: ``(map, trial, seed, {method: length})``."""
+    found = []
+    for map_name, entry in result["maps"].items():
+        for run in entry["runs"]:
+            got = {name: run["methods"].get(name) or {} for name in methods}
+            if run.get("solved") and all("length" in got[n] for n in ("TautDropIn", REFERENCE)):
+                ratio = got["TautDropIn"]["length"] / got[REFERENCE]["length"]
+                found.append((ratio, map_name, run["trial"], run["seed"],
+                              {n: g["length"] for n, g in got.items() if "length" in g}))
+    return [item[1:] for item in sorted(found, key=lambda item: item[0])[-count:]]
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--variants", nargs="*", default=[],
+                        help=f"{', '.join(sorted(VARIANTS))}, or FIELD=VALUE,... of the METRIC schedule")
+    parser.add_argument("bench", nargs=argparse.REMAINDER, help="-- then ptr-ompl bench's arguments")
+    args = parser.parse_args(argv)
+    bench = [a for a in args.bench if a != "--"]
+    classes = [VARIANTS[v] if v in VARIANTS else schedule_variant(v) for v in args.variants]
+    methods = ["TautDropIn"] + [cls.name for cls in classes] + [REFERENCE]
+    for cls in classes:
+        register_post_processor(cls.name, cls)
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "bench.json"
+        status = cli.main(["bench", *bench, "--methods", *methods, "--jobs", "1", "--json", str(out)])
+        if status:
+            return status
+        result = json.loads(out.read_text())
+    print(f"\nper trial / {REFERENCE}: trials, length ratio mean, p95, max; median calls ratio; results colliding at 10x")
+    for name, (n, mean, p95, top, calls, c10, worst) in summarize(result, methods).items():
+        print(f"{name:22s} {n:4d} {mean:7.3f} {p95:7.3f} {top:7.3f} {calls:7.2f} {c10:4d}   worst: "
+              + ", ".join(f"{m} trial {t} ({r:.3f})" for r, m, t, _ in worst))
+    print("\nTautDropIn's worst trials, every method's length:")
+    for m, trial, seed, lengths in worst_trials(result, methods):
+        print(f"  {m} trial {trial} (seed {seed}): " + ", ".join(f"{n} {v:.4g}" for n, v in lengths.items()))
+    if STEP_LENGTHS:
+        order = [(m, run["trial"]) for m, entry in result["maps"].items() for run in entry["runs"]
+                 if run.get("solved") and "length" in (run["methods"].get(_Steps.name) or {})]
+        print(f"\nlengths after each step of {_Steps.name} (input, step 2's jumps, steps 3-4, the result):")
+        for (m, trial), rec in zip(order, STEP_LENGTHS):
+            print(f"  {m} trial {trial}: " + " ".join(f"{key} {value:.4g}" for key, value in rec.items()))
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
