@@ -9,6 +9,8 @@ trials) and its median per-trial ratio of validity calls, plus the results colli
 * ``round2``: a second run of TautDropIn over its own result when the first gained more than
   ``ROUND2_GAIN`` of the length (a second round of steps 2-4 over the cut path; its walker starts
   with an empty cache, so its calls are an upper bound of an in-place second round);
+* ``round2-inplace``: the same second round inside the one call, just before the final gate (steps 2-4
+  over the cut path, the cache warm; the jumps' path becomes the gate's fallback);
 * ``partial``: OMPL's ``partialShortcutPath`` after TautDropIn (shortcuts that move one coordinate
   between two points of the path, V. Hartmann et al. 2023 found them to pay most in joint spaces);
 * ``then-simplifyMax`` (diagnosis): simplifyMax over TautDropIn's result;
@@ -37,6 +39,15 @@ What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-
 * So the tails come from step 2 (the jumps commit to a route early), not from the cuts or the gate; of the
   leads, only a second round pays on the chain, and it costs calls on the arm. Cut lengths by
   ``si.distance`` in spaces without a metric were not measured here.
+* ``round2-inplace`` (the second round inside the call, the cache warm), seed 0, against TautDropIn
+  alone, each a per-trial ratio to simplifyMax (mean, max; median calls; results colliding at 10x against
+  simplifyMax's): chain 10 RRT (``--time-limit 10``, 7 solved) 0.929, 1.000, 0.92x, 7 of 7 against
+  0.993, 1.194, 0.76x, 5 (simplifyMax 4); panda divider RRTConnect 15 trials 0.918, 1.039, 1.06x, 3
+  against 0.923, 1.049, 0.77x, 1 (simplifyMax 4); ``--robot arm 7 --maps workcell --trials 10`` 0.979,
+  1.000, 0.40x against 0.979, 1.000, 0.33x, 0 collide; ``--robot box 6 2 --maps doors --trials 10``
+  0.988, 1.000, 0.94x, 7 against 0.999, 1.015, 0.68x, 3 (simplifyMax 4). It removes the chain's tail,
+  but it costs more calls than simplifyMax on the arm's divider query and clips more often than
+  simplifyMax on the doors: not taken into TautDropIn.
 """
 
 from __future__ import annotations
@@ -53,7 +64,9 @@ import numpy as np
 from ompl import geometric as og
 
 from ptr_ompl import cli
+from ptr_ompl.algorithms.budget import Exhausted
 from ptr_ompl.algorithms.taut_dropin import shortcutter
+from ptr_ompl.algorithms.taut_dropin.path import SegmentPath, path_length
 from ptr_ompl.postprocessors import TautDropIn, dropin, register_post_processor
 
 ROUND2_GAIN = 0.1          # a second round only where the first shortened the path by more than this share
@@ -143,6 +156,53 @@ class _Steps(TautDropIn):
         return out
 
 
+def _second_round(runner, base):
+    """Steps 2-4 again, in place, over ``runner``'s cut path where the first round gained more than ``ROUND2_GAIN``.
+
+    The jumps over the cut path's grid states are tested motions, so their path is the gate's new fallback;
+    the walker's cache is warm. Returns the fallback for the final gate (``base`` where nothing changed).
+    """
+    distance = runner.distance
+    start, current = path_length(runner.points, distance), runner.path.length(distance)
+    if start - current <= ROUND2_GAIN * start or len(runner.path) < 3:
+        return base
+    try:
+        again = runner._jump_round(runner.path, runner.schedule.dense)
+    except ValueError:                   # a piece of the cut path failed its own walk: the first round stands
+        return base
+    length = again.length(distance)
+    if length >= current:
+        return base
+    runner.path = again
+    fallback = SegmentPath(list(again.states), list(again.segs))
+    runner.corner_cuts(length)
+    if runner.schedule.long_tests and runner.long_shortcuts():
+        runner.corner_cuts(runner.path.length(distance))
+    return fallback
+
+
+class _Round2InPlace(TautDropIn):
+    """A second round inside the one call: :func:`_second_round` just before the final gate."""
+
+    name = "TautDropIn+round2-inplace"
+
+    def shorten_states(self, core, states):
+        original = shortcutter.Shortcutter.final_gate
+
+        def gate(runner, base):
+            try:
+                base = _second_round(runner, base)
+            except Exhausted:
+                runner.stats.stopped = runner.walker.budget.stopped
+            return original(runner, base)
+
+        shortcutter.Shortcutter.final_gate = gate
+        try:
+            return super().shorten_states(core, states)
+        finally:
+            shortcutter.Shortcutter.final_gate = original
+
+
 def schedule_variant(text):
     """A TautDropIn whose METRIC schedule has the fields ``text`` gives (``"standoff=1.0,long_gain=0.01"``)."""
     changes = {}
@@ -165,7 +225,7 @@ def schedule_variant(text):
     return _Scheduled
 
 
-VARIANTS = {"round2": _Round2, "partial": _Partial, "steps": _Steps, "then-simplifyMax": _ThenSimplifyMax,
+VARIANTS = {"round2": _Round2, "round2-inplace": _Round2InPlace, "partial": _Partial, "steps": _Steps, "then-simplifyMax": _ThenSimplifyMax,
             "both-ways": _BothWays}
 
 
