@@ -48,6 +48,11 @@ What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-
   0.988, 1.000, 0.94x, 7 against 0.999, 1.015, 0.68x, 3 (simplifyMax 4). It removes the chain's tail,
   but it costs more calls than simplifyMax on the arm's divider query and clips more often than
   simplifyMax on the doors: not taken into TautDropIn.
+* ``both-ways`` (diagnosis: TautDropIn over the path and over the reversed path, the shorter) confirms
+  where the tails come from: chain 10 RRT (8 solved) max 1.194 -> 1.012, mean 0.985 -> 0.937; panda
+  divider max 1.049 -> 1.000, mean 0.923 -> 0.905; at 1.40x and 1.57x simplifyMax's calls. The greedy
+  jumps from the start commit to a worse route that the jumps from the goal do not take. A cheaper form
+  (step 2 both ways, the shorter jump path cut) is the lead left to measure.
 """
 
 from __future__ import annotations
