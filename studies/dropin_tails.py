@@ -15,6 +15,7 @@ trials) and its median per-trial ratio of validity calls, plus the results colli
   between two points of the path, V. Hartmann et al. 2023 found them to pay most in joint spaces);
 * ``then-simplifyMax`` (diagnosis): simplifyMax over TautDropIn's result;
 * ``both-ways`` (diagnosis): TautDropIn over the path and over the reversed path, the shorter;
+* ``jumps-both-ways``: step 2 from both ends (symmetric spaces), the shorter jump path cut;
 * ``FIELD=VALUE,...``: the METRIC schedule with those fields changed (``standoff=1.0``);
 * ``steps``: TautDropIn unchanged, with the length after each step recorded (the jumps, the cuts
   and long shortcuts), printed for the worst trials: which step left the length on the table.
@@ -51,8 +52,12 @@ What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-
 * ``both-ways`` (diagnosis: TautDropIn over the path and over the reversed path, the shorter) confirms
   where the tails come from: chain 10 RRT (8 solved) max 1.194 -> 1.012, mean 0.985 -> 0.937; panda
   divider max 1.049 -> 1.000, mean 0.923 -> 0.905; at 1.40x and 1.57x simplifyMax's calls. The greedy
-  jumps from the start commit to a worse route that the jumps from the goal do not take. A cheaper form
-  (step 2 both ways, the shorter jump path cut) is the lead left to measure.
+  jumps from the start commit to a worse route that the jumps from the goal do not take.
+* ``jumps-both-ways``, the cheaper form (step 2 from both ends, only the shorter jump path cut), seed 0:
+  panda divider mean 0.910, max 1.000 at 0.97x simplifyMax's calls, 10x 1 (TautDropIn 0.923, 1.049,
+  0.77x, 1); but chain 10 RRT (8 solved) mean 1.009, max 1.194 at 0.83x (trial 0 unchanged, trial 7
+  1.054): the shorter jump path is not the one that cuts shorter there. Box 6 2 doors 10 trials 0.998,
+  max 1.021 at 0.83x, 10x 4 (TautDropIn 0.999, 1.015, 0.68x, 3; simplifyMax 4). Not taken either.
 """
 
 from __future__ import annotations
@@ -71,7 +76,7 @@ from ompl import geometric as og
 from ptr_ompl import cli
 from ptr_ompl.algorithms.budget import Exhausted
 from ptr_ompl.algorithms.taut_dropin import shortcutter
-from ptr_ompl.algorithms.taut_dropin.path import SegmentPath, path_length
+from ptr_ompl.algorithms.taut_dropin.path import Segment, SegmentPath, path_length
 from ptr_ompl.postprocessors import TautDropIn, dropin, register_post_processor
 
 ROUND2_GAIN = 0.1          # a second round only where the first shortened the path by more than this share
@@ -208,6 +213,42 @@ class _Round2InPlace(TautDropIn):
             shortcutter.Shortcutter.final_gate = original
 
 
+def _reversed(path):
+    """``path`` (a SegmentPath) walked the other way: its segments on the same motions, ends swapped."""
+    segs = [Segment(seg.y, seg.x, seg.n, seg.n - seg.i1, seg.n - seg.i0) for seg in reversed(path.segs)]
+    return SegmentPath(path.states[::-1], segs)
+
+
+class _JumpsBothWays(TautDropIn):
+    """Step 2 from both ends (symmetric spaces): the jumps over the input and over the reversed input, the shorter
+    jump path cut. The reversed jumps' motions were tested goal-first (the same states up to rounding where the
+    space's interpolation is symmetric); the bench's ``own`` column re-checks the results in the path's direction."""
+
+    name = "TautDropIn+jumps-both-ways"
+
+    def shorten_states(self, core, states):
+        if not self.traits.symmetric_distance:
+            return super().shorten_states(core, states)
+        original = shortcutter.Shortcutter.greedy_jumps
+
+        def greedy_jumps(runner):
+            original(runner)
+            forward, distance = runner.path, runner.distance
+            try:
+                back = runner._jump_round(SegmentPath.of_input(runner.points[::-1], runner.segment_count),
+                                          runner.schedule.dense)
+            except ValueError:           # a piece the reversed jumps could not pass: the forward jumps stand
+                return
+            if back.length(distance) < forward.length(distance):
+                runner.path = _reversed(back)
+
+        shortcutter.Shortcutter.greedy_jumps = greedy_jumps
+        try:
+            return super().shorten_states(core, states)
+        finally:
+            shortcutter.Shortcutter.greedy_jumps = original
+
+
 def schedule_variant(text):
     """A TautDropIn whose METRIC schedule has the fields ``text`` gives (``"standoff=1.0,long_gain=0.01"``)."""
     changes = {}
@@ -231,7 +272,7 @@ def schedule_variant(text):
 
 
 VARIANTS = {"round2": _Round2, "round2-inplace": _Round2InPlace, "partial": _Partial, "steps": _Steps, "then-simplifyMax": _ThenSimplifyMax,
-            "both-ways": _BothWays}
+            "both-ways": _BothWays, "jumps-both-ways": _JumpsBothWays}
 
 
 def summarize(result, methods):
