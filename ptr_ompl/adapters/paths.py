@@ -7,6 +7,7 @@ states that Python allocated are never freed by hand.
 
 from __future__ import annotations
 
+import atexit
 import math
 import os
 import re
@@ -99,6 +100,7 @@ def _printed_structure(path):
     with _PRINTING:
         if _CAPTURE is None:
             _CAPTURE = tempfile.TemporaryFile()     # one file for the process: opening one costs ~0.1 ms
+            atexit.register(_CAPTURE.close)
         out = _CAPTURE
         out.seek(0)
         out.truncate()
