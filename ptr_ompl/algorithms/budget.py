@@ -30,6 +30,8 @@ the budget (an input's validation) are counted with :meth:`Budget.charge`.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+
 import time
 
 from ..errors import ParameterError
@@ -57,7 +59,8 @@ class Budget:
 
     __slots__ = ("max_count", "max_time", "unit", "used", "stopped", "_clock", "_deadline")
 
-    def __init__(self, max_count=None, max_time=None, *, unit="max_checks", clock=time.perf_counter):
+    def __init__(self, max_count: int | None = None, max_time: float | None = None, *, unit: str = "max_checks",
+                 clock: Callable[[], float] = time.perf_counter) -> None:
         if unit not in UNITS:
             raise ParameterError(f"budget unit {unit!r} is not one of {', '.join(UNITS)}")
         self.max_count, self.max_time = check_budgets(max_count, max_time, unit)
@@ -68,11 +71,11 @@ class Budget:
         self.stopped = ""
 
     @property
-    def unlimited(self):
+    def unlimited(self) -> bool:
         """True when neither limit is set (every check is granted)."""
         return self.max_count is None and self.max_time is None
 
-    def grant(self, count):
+    def grant(self, count: int) -> int:
         """How many of ``count`` checks may run now (from 0 to ``count``); they are counted as used."""
         if self.stopped:
             return 0
@@ -85,11 +88,11 @@ class Budget:
         self.used += allowed
         return allowed
 
-    def charge(self, count=1):
+    def charge(self, count: int = 1) -> None:
         """Count ``count`` checks that run whatever the budget says (an input's validation)."""
         self.used += count
 
-    def spend(self):
+    def spend(self) -> None:
         """Grant one check or raise :class:`Exhausted` (for a search that unwinds when the budget ends)."""
         if not self.grant(1):
             raise Exhausted(self.stopped)

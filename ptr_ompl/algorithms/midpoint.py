@@ -18,11 +18,13 @@ are valid and never longer than the input. The callables are those of
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import math
 
 from .budget import Budget
 from .options import check_fraction, check_int, check_positive, check_tolerance
-from .primitives import CountedConnect, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
+from .primitives import CountedConnect, Point, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
 from .stats import Stats
 
 __all__ = [
@@ -150,10 +152,14 @@ def _run_passes(points, can_connect, interpolate, distance, resolution, fraction
     return path
 
 
-def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
-                           resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
-                           tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES, max_checks=None,
-                           max_time=None, stats=None, symmetric=True, metric=True, budget=None):
+def midpoint_interpolation(points: Sequence[Point], can_connect: Callable[[Point, Point], bool],
+                           interpolate: Callable[[Point, Point, float], Point] = linear_interpolate,
+                           distance: Callable[..., float] = math.dist, *,
+                           resolution: float | None = None, fraction: float = DEFAULT_MIDPOINT_FRACTION,
+                           tolerance: float = DEFAULT_MIDPOINT_TOLERANCE, max_passes: int = DEFAULT_MAX_PASSES,
+                           max_checks: int | None = None, max_time: float | None = None,
+                           stats: Stats | None = None, symmetric: bool = True, metric: bool = True,
+                           budget: Budget | None = None) -> list[Point]:
     """Shorten a path by post triangular processing of midpoint interpolation; return the new points.
 
     The method of Kang, Lim & Jung (Applied Sciences 11(18):8483, 2021). A pass
@@ -249,11 +255,14 @@ def midpoint_interpolation(points, can_connect, interpolate=linear_interpolate, 
                        budget=budget)
 
 
-def bidirectional_interpolation(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
-                                resolution=None, fraction=DEFAULT_MIDPOINT_FRACTION,
-                                tolerance=DEFAULT_MIDPOINT_TOLERANCE, max_passes=DEFAULT_MAX_PASSES,
-                                max_checks=None, max_time=None, stats=None, symmetric=True, metric=True,
-                                budget=None):
+def bidirectional_interpolation(points: Sequence[Point], can_connect: Callable[[Point, Point], bool],
+                                interpolate: Callable[[Point, Point, float], Point] = linear_interpolate,
+                                distance: Callable[..., float] = math.dist, *,
+                                resolution: float | None = None, fraction: float = DEFAULT_MIDPOINT_FRACTION,
+                                tolerance: float = DEFAULT_MIDPOINT_TOLERANCE, max_passes: int = DEFAULT_MAX_PASSES,
+                                max_checks: int | None = None, max_time: float | None = None,
+                                stats: Stats | None = None, symmetric: bool = True, metric: bool = True,
+                                budget: Budget | None = None) -> list[Point]:
     """Shorten a path by bidirectional interpolation; return the new points.
 
     The forward process is the pass of :func:`midpoint_interpolation`; the

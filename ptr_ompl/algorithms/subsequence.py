@@ -8,10 +8,12 @@ which :mod:`ptr_ompl.algorithms.vertex_pulling` reuses.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import math
 
 from .options import check_int
-from .primitives import Geometry
+from .primitives import Geometry, Point
 from .stats import Stats
 
 __all__ = ["DEFAULT_WINDOW", "DEFAULT_MAX_PAIRS", "window_for", "subsequence_indices", "shorten",
@@ -84,8 +86,14 @@ def shorten(path, geo, gap, lazy):
     return [path[i] for i in keep], len(path) - len(keep)
 
 
-def shortest_subsequence(points, can_connect, distance=math.dist, *, window=DEFAULT_WINDOW, max_pairs=None,
-                         connect_many=None, distance_many=None, lazy=False, stats=None):
+def shortest_subsequence(points: Sequence[Point], can_connect: Callable[[Point, Point], bool],
+                         distance: Callable[..., float] = math.dist, *, window: int = DEFAULT_WINDOW,
+                         max_pairs: int | None = None,
+                         connect_many: Callable[[Sequence[Point], list[tuple[int, int]]], Sequence[bool]]
+                         | None = None,
+                         distance_many: Callable[[Sequence[Point], list[tuple[int, int]]], Sequence[float]]
+                         | None = None,
+                         lazy: bool = False, stats: Stats | None = None) -> list[Point]:
     """The shortest path through a subsequence of ``points`` whose new segments are free; return its points.
 
     Dynamic programming over the input order: the path may jump from a point

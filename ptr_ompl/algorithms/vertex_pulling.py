@@ -12,11 +12,13 @@ and never longer than the input. The callables are those of
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
+
 import math
 
 from .budget import Budget
 from .options import check_fraction, check_int, check_positive, check_tolerance
-from .primitives import Geometry, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
+from .primitives import Geometry, Point, crosses_example_wall, linear_interpolate  # noqa: F401 (doctests)
 from .stats import Stats
 from .dense_jumps import dense_jumps
 from .subsequence import DEFAULT_MAX_PAIRS, DEFAULT_WINDOW, shorten, window_for
@@ -228,12 +230,19 @@ def _sweep(path, geo, resolution, fraction, stats):
 
 
 
-def pull_vertices(points, can_connect, interpolate=linear_interpolate, distance=math.dist, *,
-                  connect_many=None, interpolate_many=None, distance_many=None, window=DEFAULT_WINDOW,
-                  max_pairs=DEFAULT_MAX_PAIRS, resolution=None, fraction=DEFAULT_PULL_FRACTION,
-                  tolerance=DEFAULT_TOLERANCE, max_sweeps=DEFAULT_MAX_SWEEPS, dense_points=DEFAULT_DENSE_POINTS,
-                  dense_pairs=DEFAULT_DENSE_PAIRS, lazy=False, max_checks=None, max_time=None, stats=None,
-                  symmetric=True, budget=None):
+def pull_vertices(points: Sequence[Point], can_connect: Callable[[Point, Point], bool],
+                  interpolate: Callable[[Point, Point, float], Point] = linear_interpolate,
+                  distance: Callable[..., float] = math.dist, *,
+                  connect_many: Callable[[Sequence[Point], list[tuple[int, int]]], Sequence[bool]] | None = None,
+                  interpolate_many: Callable[[Sequence[Point], Sequence[Point], Sequence[float]], list[Point]]
+                  | None = None,
+                  distance_many: Callable[[Sequence[Point], list[tuple[int, int]]], Sequence[float]] | None = None,
+                  window: int = DEFAULT_WINDOW, max_pairs: int | None = DEFAULT_MAX_PAIRS,
+                  resolution: float | None = None, fraction: float = DEFAULT_PULL_FRACTION,
+                  tolerance: float = DEFAULT_TOLERANCE, max_sweeps: int = DEFAULT_MAX_SWEEPS,
+                  dense_points: int = DEFAULT_DENSE_POINTS, dense_pairs: int = DEFAULT_DENSE_PAIRS,
+                  lazy: bool = False, max_checks: int | None = None, max_time: float | None = None,
+                  stats: Stats | None = None, symmetric: bool = True, budget: Budget | None = None) -> list[Point]:
     """Shorten a path by pulling its vertices toward the corners they bend around; return the new points.
 
     1. **Shortcut**: :func:`shortest_subsequence` over the input, every free

@@ -26,7 +26,7 @@ from ..errors import MapError, ParameterError
 __all__ = ["check_clearance", "number", "is_unicode_text", "point", "obstacle", "extent_text"]
 
 
-def check_clearance(clearance):
+def check_clearance(clearance: object) -> float:
     """Return ``clearance`` as a float, or raise if it is not a finite number >= 0."""
     if isinstance(clearance, bool) or not isinstance(clearance, numbers.Real):
         raise ParameterError(f"clearance {clearance!r} must be a real number >= 0")
