@@ -39,10 +39,12 @@ class _Order:
     of one depth, in order, before the next), each level a list, built when a walk first needs it (a
     blocked motion needs the first few) and kept: iterate :meth:`chunks` for the lists in order."""
 
-    __slots__ = ("levels", "_lo", "_hi")
+    __slots__ = ("levels", "fractions", "nd", "_lo", "_hi")
 
     def __init__(self, nd):
         self.levels = []
+        self.fractions = []      # the levels' j / nd, as the walk computes them
+        self.nd = nd
         self._lo, self._hi = ([1], [nd - 1]) if nd >= 2 else ([], [])
 
     @property
@@ -61,14 +63,25 @@ class _Order:
                 nlo.append(m + 1)
                 nhi.append(b)
         self.levels.append(mids)
+        nd = self.nd
+        self.fractions.append([j / nd for j in mids])
         self._lo, self._hi = nlo, nhi
 
     def chunks(self):
         """The levels' lists in order, building the missing ones as they are reached."""
+        for i in self._indices():
+            yield self.levels[i]
+
+    def fraction_chunks(self):
+        """The levels' fractions ``j / nd`` in order, building the missing ones as they are reached."""
+        for i in self._indices():
+            yield self.fractions[i]
+
+    def _indices(self):
         i = 0
         while True:
             if i < len(self.levels):
-                yield self.levels[i]
+                yield i
                 i += 1
             elif self._lo:
                 self._grow()
@@ -77,7 +90,8 @@ class _Order:
 
 
 _ORDERS: dict[int, _Order] = {}   # nd -> _Order, shared by every walk: the segment counts of one space recur
-_ORDERS_MAX = 1 << 16    # nd values kept at most (about 64 MB at the worst; a bounded space's counts are fewer)
+_ORDERS_MAX = 1 << 15    # nd values kept at most (about 64 MB at the worst: indices and fractions; a bounded
+                         # space's counts are fewer)
 
 
 def _order(nd):
@@ -97,7 +111,8 @@ class DiscreteWalker:
     hashable key of a state (None: no cache); ``check_motion(a, b)``, when
     given, must also accept every motion (a motion validator of the user's);
     ``probe(a, b, t)`` gives a state for one validity test only (it may be a
-    reused scratch state; default ``interpolate``). ``under_budget`` (True)
+    reused scratch state; default ``interpolate``). ``key=tuple`` says the states
+    are tuples of values already: each is its own key. ``under_budget`` (True)
     says whether calls now are granted by ``budget`` or only charged to it.
     """
 
@@ -123,7 +138,8 @@ class DiscreteWalker:
 
     def valid(self, x):
         """Whether the state ``x`` is valid (one validity call, or a cache hit)."""
-        k = self.key(x) if self.key is not None else None
+        key = self.key
+        k = None if key is None else x if key is tuple else key(x)
         if k is not None:
             hit = self.cache.get(k)
             if hit is not None:
@@ -151,18 +167,23 @@ class DiscreteWalker:
         if not self.valid(b):
             counts.blocked += 1
             return False, 1.0
-        nd = int(self.segment_count(a, b)) * int(refine)
-        order = _order(nd)
-        levels = order.levels if order.complete else order.chunks()
+        nd = int(self.segment_count(a, b))
+        if refine != 1:
+            nd *= int(refine)
+        order = _ORDERS.get(nd) or _order(nd)
+        levels = order.fractions if order.complete else order.fraction_chunks()
         # valid() inlined, its counts kept in locals: this loop is where the Python time per validity call goes
-        probe, key, cache, is_valid, spend = self._probe, self.key, self.cache, self._is_valid, self._spend()
+        key, cache, is_valid, budget = self.key, self.cache, self._is_valid, self.budget
+        own = key is tuple                   # tuples of values are their own keys
+        spend = budget.spend if self.under_budget and not budget.unlimited else None
         calls = hits = 0
         try:
-            for level in levels:
-                for j in level:
-                    x = probe(a, b, j / nd)
+            probe = self._probe
+            for ts in levels:
+                for t in ts:
+                    x = probe(a, b, t)
                     if key is not None:
-                        kx = key(x)
+                        kx = x if own else key(x)
                         answer = cache.get(kx)
                         if answer is None:
                             if spend is not None:
@@ -178,12 +199,12 @@ class DiscreteWalker:
                         answer = bool(is_valid(x))
                     if not answer:
                         counts.blocked += 1
-                        return False, j / nd
+                        return False, t
         finally:
             self.stats.validity_calls += calls
             counts.cache_hits += hits
             if spend is None:
-                self.budget.charge(calls)
+                budget.charge(calls)
         if self.check_motion is not None:
             counts.validator_motions += 1
             if not self.check_motion(a, b):
