@@ -417,3 +417,77 @@ def test_paths_of_another_space_are_refused(kind):
             with pytest.raises(PathError, match="same SpaceInformation"):
                 processor.rewire(path)
             assert path.length() == length, f"{name} changed {label} before refusing it"
+
+
+# -- a plain R^n space's arithmetic in Python (TautDropIn's vector route) ------------------------------------------
+
+@pytest.mark.parametrize("dim", [2, 3, 7])
+def test_vector_arithmetic_is_the_spaces_own_bit_for_bit(dim):
+    from ompl import base as ob
+
+    from ptr_ompl.adapters.spaces import vector_arithmetic
+    from worlds import bounded_si
+
+    si = bounded_si(ob.RealVectorStateSpace(dim), dim, 600.0, resolution=0.003)
+    space = si.getStateSpace()
+    rng = np.random.default_rng(dim)
+    states = []
+    for row in rng.uniform(-50.0, 650.0, size=(40, dim)):
+        s = si.allocState()
+        for k, v in enumerate(row):
+            s[k] = float(v)
+        states.append(s)
+    ops = vector_arithmetic(si, states)
+    assert ops is not None and ops.dimension == dim
+    out = si.allocState()
+    for a, b in zip(states[:-1], states[1:]):
+        va, vb = ops.read(a), ops.read(b)
+        assert si.distance(a, b) == ops.distance(va, vb)
+        assert space.validSegmentCount(a, b) == ops.segment_count(va, vb)
+        for t in rng.uniform(0.0, 1.0, size=5):
+            space.interpolate(a, b, float(t), out)
+            assert ops.read(out) == ops.interpolate(va, vb, float(t))
+    ops.write(out, ops.read(states[3]))
+    assert ops.read(out) == ops.read(states[3])
+
+
+def test_vector_arithmetic_only_for_a_plain_set_up_real_vector_space():
+    from ompl import base as ob
+
+    from ptr_ompl.adapters.spaces import vector_arithmetic
+    from worlds import bounded_si
+
+    class MySpace(ob.RealVectorStateSpace):      # a user's space may override distance or interpolate
+        pass
+
+    def one_state(si):
+        return [si.allocState()]
+
+    assert vector_arithmetic(bounded_si(ob.SE2StateSpace(), 2, 10.0), []) is None
+    user = bounded_si(MySpace(2), 2, 10.0)
+    assert vector_arithmetic(user, one_state(user)) is None
+    fresh = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0, setup=False)      # validSegmentCount is 0 there
+    assert vector_arithmetic(fresh, one_state(fresh)) is None
+
+
+def test_validity_test_is_the_checker_in_force():
+    from ompl import base as ob
+
+    from ptr_ompl.adapters import CountingValidityChecker
+    from ptr_ompl.adapters.core import validity_test
+    from worlds import bounded_si
+
+    si = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0)
+    checker = CountingValidityChecker(si, lambda s: s[0] < 5.0)
+    si.setStateValidityChecker(checker)
+    test = validity_test(si)
+    s = si.allocState()
+    s[0], s[1] = 4.0, 1.0
+    assert test(s) is True and checker.calls == 1
+    s[0] = 6.0
+    assert test(s) is False and si.isValid(s) is False and checker.calls == 3
+    plain = bounded_si(ob.RealVectorStateSpace(2), 2, 10.0, lambda s: s[1] < 5.0)   # a callable: OMPL wraps it
+    s[1] = 7.0
+    assert validity_test(plain)(s) is False
+    s[1] = 3.0
+    assert validity_test(plain)(s) is True

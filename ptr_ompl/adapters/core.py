@@ -44,7 +44,7 @@ from .paths import check_path_states, path_from_array, read_planar_path
 from .spaces import SpaceTraits, space_traits
 from .validators import polygon_validator_of
 
-__all__ = ["CheckingCore", "PathInput", "exact_polygon_route"]
+__all__ = ["CheckingCore", "PathInput", "exact_polygon_route", "validity_test"]
 
 # A result this much longer than its input (relative) is a method's bug: the gate keeps the input and warns.
 # Below it, the difference is rounding in the sum of the lengths (the methods compare lengths as they go).
@@ -62,6 +62,22 @@ def exact_polygon_route(si: ob.SpaceInformation) -> tuple[PolygonMap | None, flo
     if validator is None:
         return None, 0.0
     return validator.world, validator.min_clearance
+
+
+def validity_test(si: ob.SpaceInformation):
+    """``test(state) -> bool``: what ``si.isValid`` calls, the validity checker in force's ``isValid``, called directly.
+
+    ``si.isValid(s)`` is ``checker.isValid(s)`` in C++; from Python, the
+    bound call into OMPL and back into a Python checker costs ~1.2 us more
+    than calling the checker's ``isValid`` (measured on the ompl 2.0.1
+    wheel: 1.53 against 0.28 us with a trivial Python checker). Same
+    checker, same answers; ``si.isValid`` itself where there is no checker
+    or ``si`` is a subclass that overrides it.
+    """
+    checker = si.getStateValidityChecker()
+    if checker is None or type(si).isValid is not ob.SpaceInformation.isValid:
+        return si.isValid
+    return checker.isValid
 
 
 @dataclass

@@ -23,6 +23,7 @@ True
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
@@ -30,7 +31,8 @@ from ompl import base as ob
 
 from ..errors import StateSpaceError
 
-__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid"]
+__all__ = ["SpaceTraits", "space_traits", "state_reader", "state_writer", "state_key", "require", "rows_valid", "states_valid",
+           "VectorArithmetic", "vector_arithmetic"]
 
 StateReader = Callable[[ob.State], tuple]
 StateWriter = Callable[[ob.State, Sequence[float]], None]
@@ -187,6 +189,97 @@ def space_traits(si: ob.SpaceInformation) -> SpaceTraits:
 def state_key(si: ob.SpaceInformation) -> StateReader | None:
     """A function giving a hashable key of a state (its exact values), or None where they cannot be read."""
     return state_reader(si.getStateSpace())
+
+
+@dataclass(frozen=True)
+class VectorArithmetic:
+    """A plain ``RealVectorStateSpace``'s own arithmetic in Python, on tuples of floats, bit for bit.
+
+    ``interpolate(a, b, t)``, ``distance(a, b)`` and ``segment_count(a, b)``
+    compute what the space's ``interpolate``, ``distance`` and
+    ``validSegmentCount`` compute (OMPL's ``RealVectorStateSpace.cpp``: ``a +
+    (b - a) * t`` per coordinate; the root of the squared differences summed
+    in order; ``factor * ceil(distance / longestValidSegment)``), without a
+    call into OMPL or a state; ``read(state)`` gives a state's values,
+    ``write(state, values)`` puts them back. Built by
+    :func:`vector_arithmetic`, which checks the equality on the states at hand.
+    """
+
+    dimension: int
+    interpolate: Callable[[tuple, tuple, float], tuple]
+    distance: Callable[[tuple, tuple], float]
+    segment_count: Callable[[tuple, tuple], int]
+    read: StateReader
+    write: StateWriter
+
+
+def _vector_arithmetic(dim: int, longest: float, factor: int) -> VectorArithmetic:
+    sqrt, ceil = math.sqrt, math.ceil
+    if dim == 2:
+        def interpolate(a, b, t):
+            return (a[0] + (b[0] - a[0]) * t, a[1] + (b[1] - a[1]) * t)
+
+        def distance(a, b):
+            d0, d1 = a[0] - b[0], a[1] - b[1]
+            return sqrt(d0 * d0 + d1 * d1)
+
+        def read(s):
+            return (s[0], s[1])
+
+        def write(s, v):
+            s[0] = v[0]
+            s[1] = v[1]
+    else:
+        def interpolate(a, b, t):
+            return tuple([x + (y - x) * t for x, y in zip(a, b)])
+
+        def distance(a, b):
+            total = 0.0                  # summed in order, as OMPL's loop does (no compensated sum)
+            for x, y in zip(a, b):
+                d = x - y
+                total += d * d
+            return sqrt(total)
+
+        def read(s):
+            return tuple(s[0:dim])
+
+        def write(s, v):
+            for k in range(dim):
+                s[k] = v[k]
+
+    def segment_count(a, b):
+        return factor * ceil(distance(a, b) / longest)
+
+    return VectorArithmetic(dim, interpolate, distance, segment_count, read, write)
+
+
+_SAMPLE_FRACTIONS = (0.5, 0.1, 0.37, 0.9, 0.0625, 0.7071067811865476)
+
+
+def vector_arithmetic(si: ob.SpaceInformation, states: Sequence[ob.State]) -> VectorArithmetic | None:
+    """The :class:`VectorArithmetic` of ``si``'s space when it is a plain, set up ``RealVectorStateSpace``, else None.
+
+    None too when the Python arithmetic differs from the space's own by one
+    bit on the pairs of neighbours in ``states`` (an OMPL built with fused
+    multiply-adds would round differently): then the caller goes through OMPL.
+    """
+    space = si.getStateSpace()
+    if type(space) is not ob.RealVectorStateSpace or not si.isSetup():
+        return None
+    longest = float(space.getLongestValidSegmentLength())
+    if not (math.isfinite(longest) and longest > 0.0):
+        return None
+    ops = _vector_arithmetic(int(space.getDimension()), longest, int(space.getValidSegmentCountFactor()))
+    out = si.allocState()
+    for k, (x, y) in enumerate(zip(states[:8], states[1:9])):
+        a, b = ops.read(x), ops.read(y)
+        t = _SAMPLE_FRACTIONS[k % len(_SAMPLE_FRACTIONS)]
+        space.interpolate(x, y, t, out)
+        if (ops.read(out) != ops.interpolate(a, b, t)
+                or si.distance(x, y) != ops.distance(a, b)
+                or space.validSegmentCount(x, y) != ops.segment_count(a, b)):
+            return None
+    return ops
 
 
 def require(traits: SpaceTraits, method: str, *, symmetric_distance: bool = False,
