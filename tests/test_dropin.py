@@ -475,6 +475,34 @@ def test_raster_mazes(seed):
     check_result(si, path)
 
 
+def _states_of(path, dim):
+    return [tuple(path.getState(i)[k] for k in range(dim)) for i in range(path.getStateCount())]
+
+
+@settings(max_examples=4, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_the_vector_route_is_the_ompl_route_bit_for_bit(seed):
+    """On R^n TautDropIn runs the space's arithmetic in Python (adapters.spaces.VectorArithmetic): the same
+    states, validity calls, cache hits and result, bit for bit, as through OMPL's interpolate and distance."""
+    free = ~maze_grid(4, corridor=12, wall=12, seed=seed)
+    si = maze_si(free)
+    c = 1.5 * 12
+    path = plan(si, (c, c), (free.shape[1] - c, free.shape[0] - c), seed + 1, time_limit=1.0)
+    assume(path is not None and path.getStateCount() >= 3)
+    results = []
+    for route in ("vector", "ompl"):
+        copy = og.PathGeometric(path)
+        processor = TautDropIn(si)
+        with pytest.MonkeyPatch.context() as patch:
+            if route == "ompl":
+                patch.setattr("ptr_ompl.postprocessors.dropin.vector_arithmetic", lambda si, states: None)
+            processor.shorten(copy)
+        stats = processor.last_stats
+        results.append((_states_of(copy, 2), stats.validity_calls, stats.checks, stats.extras.cache_hits,
+                        dict(stats.extras.phase_calls)))
+    assert results[0] == results[1]
+
+
 # -- other spaces ------------------------------------------------------------------------------------------------
 
 BOXES = [(4.0, 0.0, 6.0, 4.0), (4.0, 5.5, 6.0, 10.0), (1.5, 6.0, 3.0, 7.5)]   # a wall with a door at y 4..5.5

@@ -1,7 +1,10 @@
 """:class:`TautDropIn`: the drop-in post-processor of :mod:`ptr_ompl.algorithms.taut_dropin` for any ``si``.
 
-It only calls ``si.isValid`` (through a cache), the space's ``interpolate``,
-``validSegmentCount`` and ``si.distance``: it reproduces OMPL's
+It only calls the validity checker ``si.isValid`` calls (through a cache;
+the checker's ``isValid`` directly, :func:`~ptr_ompl.adapters.core.validity_test`),
+the space's ``interpolate``, ``validSegmentCount`` and ``si.distance`` (on a
+plain ``RealVectorStateSpace`` the same arithmetic in Python, bit for bit:
+:func:`~ptr_ompl.adapters.spaces.vector_arithmetic`): it reproduces OMPL's
 ``DiscreteMotionValidator`` tests state for state, so it is meant for the
 user who has nothing but a ``StateValidityChecker`` behind OMPL's default
 motion validator (the drop-in case). It always goes through ``si``, also on
@@ -15,6 +18,8 @@ import warnings
 from ompl import base as ob
 
 from ..adapters import CheckingCore, state_key
+from ..adapters.core import validity_test
+from ..adapters.spaces import vector_arithmetic
 from ..algorithms import DropInCounts
 from ..algorithms.options import check_int
 from ..algorithms.taut_dropin import METRIC, NONMETRIC, taut_dropin
@@ -102,19 +107,6 @@ class TautDropIn(PathPostProcessor):
     def shorten_states(self, core: CheckingCore, states: list) -> list:
         """Steps 1-5 of :mod:`ptr_ompl.algorithms.taut_dropin` on the path's states, through ``si`` only."""
         si = self.si
-        space = si.getStateSpace()
-
-        def interpolate(a, b, t):              # a state the algorithm may keep (in the path): owned
-            out = si.allocState()
-            space.interpolate(a, b, float(t), out)
-            return out
-
-        scratch = si.allocState()
-
-        def probe(a, b, t):                    # a state tested once and dropped: one scratch state, reused
-            space.interpolate(a, b, t, scratch)
-            return scratch
-
         # OMPL's DiscreteMotionValidator (the default) is reproduced state for state; any other motion
         # validator (exact, user-written) also has the last word on every motion accepted. Read at each
         # call: the user may have swapped it since this post-processor was built.
@@ -122,13 +114,73 @@ class TautDropIn(PathPostProcessor):
         # the one rule that depends on the space (read once by the base class): the standoff's distances
         # to a line and the dearer steps need a metric
         schedule = METRIC if self.traits.metric else NONMETRIC
+        is_valid = validity_test(si)
+        ops = vector_arithmetic(si, states)
         try:
-            return taut_dropin(states, si.isValid, interpolate, si.distance, space.validSegmentCount,
+            if ops is not None:
+                return self._shorten_values(core, states, ops, is_valid, custom, schedule)
+            space = si.getStateSpace()
+
+            def interpolate(a, b, t):              # a state the algorithm may keep (in the path): owned
+                out = si.allocState()
+                space.interpolate(a, b, float(t), out)
+                return out
+
+            scratch = si.allocState()
+
+            def probe(a, b, t):                    # a state tested once and dropped: one scratch state, reused
+                space.interpolate(a, b, t, scratch)
+                return scratch
+
+            return taut_dropin(states, is_valid, interpolate, si.distance, space.validSegmentCount,
                                schedule=schedule, recheck=self.recheck, key=state_key(si),
                                budget=core.budget, stats=core.stats,
                                check_motion=si.checkMotion if custom else None, probe=probe)
         except ValueError as error:
             raise PathError(f"{error}; post-processors only shorten valid paths") from None
+
+    def _shorten_values(self, core, states, ops, is_valid, custom, schedule):
+        """The same steps on a plain R^n space, with the states as tuples of their values.
+
+        The space's arithmetic runs in Python (:class:`~ptr_ompl.adapters.spaces.VectorArithmetic`:
+        the same values bit for bit, without a call into OMPL or a state allocated per interpolation),
+        a tuple is its own cache key (``tuple(v)`` is ``v``), and a state is written only for the
+        checker: the same states are tested, in the same order. The result's tuples become states
+        again; the input's are the input's objects.
+        """
+        si, write = self.si, ops.write
+        values = [ops.read(s) for s in states]
+        scratch, other = si.allocState(), si.allocState()
+
+        if ops.dimension == 2:
+            def valid(v):
+                scratch[0] = v[0]
+                scratch[1] = v[1]
+                return is_valid(scratch)
+        else:
+            def valid(v):
+                write(scratch, v)
+                return is_valid(scratch)
+
+        check_motion = None
+        if custom:
+            def check_motion(a, b):
+                write(scratch, a)
+                write(other, b)
+                return si.checkMotion(scratch, other)
+
+        out = taut_dropin(values, valid, ops.interpolate, ops.distance, ops.segment_count, schedule=schedule,
+                          recheck=self.recheck, key=tuple, budget=core.budget, stats=core.stats,
+                          check_motion=check_motion)
+        own = {id(v): s for v, s in zip(values, states)}     # `values` stays alive: the ids are its tuples'
+        result = []
+        for v in out:
+            state = own.get(id(v))
+            if state is None:
+                state = si.allocState()
+                write(state, v)
+            result.append(state)
+        return result
 
 
 register_post_processor("TautDropIn", TautDropIn)
