@@ -11,7 +11,7 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
-from .report import PAPER_TABLES, map_targets, taut_share_text, versus_ptr
+from .report import PAPER_TABLES, REFERENCE, map_targets, taut_share_text, versus_ptr
 
 __all__ = ["DISCUSSION_BEGIN", "DISCUSSION_END", "format_markdown", "write_markdown"]
 
@@ -93,12 +93,29 @@ def _method_rows(entry):
             f"| {s['length_pct_rrt']:.1f} | {_f(s['length_pct_optimal'], '.1f')} "
             f"| {_f(s['homotopic_gap_pct_mean'], '+.1f')}% "
             f"| {_pct(s['below_homotopic_fraction'])} | {s['time_ms_median']:.2f} | {s['time_ms_mean']:.2f} "
-            f"| {s['time_ratio_median']:.3f} | {s['states_mean']:.1f} | {_f(s['checks_mean'], '.1f')} "
-            f"| {100 * s['valid_fraction']:.0f}% | {_f(s.get('validity_calls_mean'), '.1f')} "
+            f"| {s['time_ratio_median']:.3f} | {s['states_mean']:.1f} | {_f(s['motion_checks_mean'], '.1f')} "
+            f"| {100 * s['valid_exact_fraction']:.0f}% | {_f(s.get('validity_calls_mean'), '.1f')} "
             f"| {_f(s.get('checker_ms_median'), '.2f')} | {_f(s.get('own_us_per_call_median'), '.2f')} "
             f"| {_f(s.get('cache_hits_mean'), '.1f')} "
             f"| {_pct(s.get('valid_own_fraction'))} | {_pct(s.get('collides_10x_fraction'))} "
             f"| {'' if name == 'RRT' else versus_ptr(s, ptr)} |")
+    return rows
+
+
+def _versus_rows(entry, reference=REFERENCE):
+    found = [(name, s["versus_" + reference]) for name, s in entry["methods"].items()
+             if s.get("versus_" + reference)]
+    if not found:
+        return []
+    rows = ["", f"Per trial against {reference}, on the same raw path (what one user gets, not the mean): the "
+            "length ratio's mean, 95th percentile and maximum, the trial of the maximum, and the median per-trial "
+            "ratio of validity calls and of time:", "",
+            f"| method | trials | length / {reference}, mean | p95 | max | worst trial | calls / {reference}, median "
+            f"| time / {reference}, median |", "|---|---:|---:|---:|---:|---:|---:|---:|"]
+    for name, v in found:
+        rows.append(f"| {name} | {v['trials']} | {_f(v['length_ratio_mean'], '.3f')} | {_f(v['length_ratio_p95'], '.3f')} "
+                    f"| {_f(v['length_ratio_max'], '.3f')} | {v['worst_trial']} | {_f(v['calls_ratio_median'], '.2f')} "
+                    f"| {_f(v['time_ratio_median'], '.2f')} |")
     return rows
 
 
@@ -178,6 +195,7 @@ def format_markdown(result, *, command, discussion=None):
             *_paper_rows(name, entry),
             "",
             *_method_rows(entry),
+            *_versus_rows(entry),
         ]
     lines += ["", "## Discussion", "", DISCUSSION_BEGIN, discussion if discussion else _PLACEHOLDER, DISCUSSION_END,
               ""]
