@@ -197,3 +197,42 @@ def test_rrt_path_on_a_polygon_map():
     xy = path_to_array(path)
     assert path.length() < before and world.path_free(xy)
     assert tuple(xy[0]) == tuple(raw[0]) == (10, 10) and tuple(xy[-1]) == tuple(raw[-1]) == (190, 190)
+
+
+def test_the_exact_routes_gate_keeps_the_input_where_a_method_errs():
+    """CheckingCore.finish_points: a result with a moved end or longer than the input is refused with a
+    RuntimeWarning and the input kept; the input itself is 'unchanged'; a shorter one is written back."""
+    from ptr_ompl.postprocessors.base import PathPostProcessor
+
+    rows = [(10.0, 10.0), (20.0, 15.0), (30.0, 30.0), (35.0, 70.0), (90.0, 90.0)]
+
+    class Returns(PathPostProcessor):
+        name = "Returns"
+
+        def __init__(self, si, result):
+            super().__init__(si)
+            self.result = result
+
+        def shorten_points(self, core, xy):
+            return self.result(xy)
+
+    si = square_world().simple_setup().getSpaceInformation()
+    cases = [
+        (lambda xy: xy.copy(), False, None),
+        (lambda xy: xy[[0, 3, 4]], True, None),
+        (lambda xy: np.vstack([xy[:1] + 1.0, xy[3:]]), False, "moved an end"),
+        (lambda xy: xy[[0, 3, 4]] + [[0.0, 1.0], [0.0, 0.0], [0.0, 0.0]], False, "moved an end"),   # y only
+        (lambda xy: xy[[0, 3]], False, "moved an end"),
+        (lambda xy: xy[[0, 3, 4]][:, :1], False, "moved an end"),
+        (lambda xy: xy[[0, 2, 1, 2, 3, 4]], False, "longer path"),
+    ]
+    for result, changed, warning in cases:
+        path = path_from_array(si, rows)
+        processor = Returns(si, result)
+        if warning is None:
+            assert processor.shorten(path) is changed
+        else:
+            with pytest.warns(RuntimeWarning, match=warning):
+                assert processor.shorten(path) is False
+        expected = [list(r) for r in rows] if not changed else [[10, 10], [35, 70], [90, 90]]
+        assert path_to_array(path).tolist() == expected

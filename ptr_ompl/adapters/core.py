@@ -218,12 +218,17 @@ class CheckingCore:
         xy = data.xy
         assert xy is not None
         new_xy = np.asarray(new_xy, dtype=float)
-        if new_xy.shape == xy.shape and np.array_equal(new_xy, xy):
+        # The comparisons and the length on Python floats: on a path of a few dozen rows numpy's cost per
+        # call (~3-7 us for each array_equal, hypot, diff and sum) is most of the gate's time.
+        rows, new_rows = xy.tolist(), new_xy.tolist()
+        if new_xy.shape == xy.shape and new_rows == rows:
             return False
-        if not (len(new_xy) >= 2 and np.array_equal(new_xy[0], xy[0]) and np.array_equal(new_xy[-1], xy[-1])):
+        if not (len(new_rows) >= 2 and new_xy.shape[1:] == xy.shape[1:] and new_rows[0] == rows[0]
+                and new_rows[-1] == rows[-1]):
             return self._refuse(f"moved an end of the path ({tuple(xy[0])} -> {tuple(new_xy[0])}, "
                                 f"{tuple(xy[-1])} -> {tuple(new_xy[-1])})")
-        length = float(np.hypot(*np.diff(new_xy, axis=0).T).sum())
+        hypot = math.hypot
+        length = sum(hypot(x1 - x0, y1 - y0) for (x0, y0), (x1, y1) in zip(new_rows[:-1], new_rows[1:]))
         if length > data.length * (1.0 + LONGER_TOLERANCE) + LONGER_TOLERANCE:
             return self._refuse(f"returned a longer path ({length:.12g} > {data.length:.12g})")
         path.assign(path_from_array(self.si, new_xy))
