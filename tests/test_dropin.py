@@ -222,6 +222,25 @@ def test_min_gain_leaves_corners_that_cannot_pay():
     assert stats.extras.cuts > 0
 
 
+@settings(max_examples=30, deadline=None)
+@given(seed=st.integers(0, 10_000))
+def test_the_walks_inlined_line_probes_are_interpolates(seed):
+    """DiscreteWalker(linear=True, key=tuple) computes a 2-value motion's probes itself: the same states, answers,
+    calls, hits and blocked fractions as through interpolate, on random motions and obstacles."""
+    rng = np.random.default_rng(seed)
+    boxes = rng.uniform(0.0, 10.0, size=(3, 2))
+    free = lambda p: not any(x <= p[0] <= x + 1.5 and y <= p[1] <= y + 1.5 for x, y in boxes)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.07))
+    motions = [tuple(map(tuple, rng.uniform(0.0, 10.0, size=(2, 2)).tolist())) for _ in range(20)]
+    results = []
+    for linear in (True, False):
+        seen = []
+        walker = DiscreteWalker(lambda x: seen.append(x) or free(x), _lin, count, key=tuple, linear=linear)
+        answers = [walker.motion(a, b) for a, b in motions] + [walker.motion(b, a) for a, b in motions]
+        results.append((answers, seen, walker.stats.validity_calls, walker.counts.cache_hits, walker.counts.blocked))
+    assert results[0] == results[1]
+
+
 def test_long_shortcuts_largest_saving_first_within_the_budget():
     count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
     wall = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 5.0)       # blocks the bottom line only

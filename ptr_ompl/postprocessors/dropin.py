@@ -171,7 +171,7 @@ class TautDropIn(PathPostProcessor):
 
         out = taut_dropin(values, valid, ops.interpolate, ops.distance, ops.segment_count, schedule=schedule,
                           recheck=self.recheck, key=tuple, budget=core.budget, stats=core.stats,
-                          check_motion=check_motion)
+                          check_motion=check_motion, linear=True)
         own = {id(v): s for v, s in zip(values, states)}     # `values` stays alive: the ids are its tuples'
         result = []
         for v in out:

@@ -467,7 +467,7 @@ class Shortcutter:
 
 
 def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, schedule=METRIC, recheck=1, key=None,
-                budget=None, stats=None, check_motion=None, probe=None):
+                budget=None, stats=None, check_motion=None, probe=None, linear=False):
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
@@ -490,7 +490,9 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, sched
     ``extras`` (:class:`~ptr_ompl.algorithms.stats.DropInCounts`).
     ``check_motion(a, b)``, when given, must also accept every motion (a
     non-discrete motion validator); ``probe(a, b, t)`` gives a state for one
-    validity test only (a reused scratch state; default ``interpolate``). See
+    validity test only (a reused scratch state; default ``interpolate``);
+    ``linear=True`` promises ``interpolate`` is ``a + (b - a) * t`` on tuples
+    of floats (:class:`~.walk.DiscreteWalker`: the walk computes its probes). See
     the module docstring for the steps, budgets and what a colliding input
     gets (``ValueError``, or dropped).
     """
@@ -500,7 +502,7 @@ def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, sched
         raise ParameterError(f"taut_dropin counts validity calls: its budget's unit is max_calls, not {budget.unit}")
     stats = stats if stats is not None else Stats()
     walker = DiscreteWalker(is_valid, interpolate, segment_count, key if schedule.cache else None, stats=stats,
-                            budget=budget, check_motion=check_motion, probe=probe)
+                            budget=budget, check_motion=check_motion, probe=probe, linear=linear)
     points = list(points)
     if len(points) < 3:
         return points

@@ -112,13 +112,18 @@ class DiscreteWalker:
     given, must also accept every motion (a motion validator of the user's);
     ``probe(a, b, t)`` gives a state for one validity test only (it may be a
     reused scratch state; default ``interpolate``). ``key=tuple`` says the states
-    are tuples of values already: each is its own key. ``under_budget`` (True)
-    says whether calls now are granted by ``budget`` or only charged to it.
+    are tuples of values already: each is its own key. ``linear=True`` promises
+    that ``interpolate(a, b, t)`` is ``a[k] + (b[k] - a[k]) * t`` for every value
+    (tuples of floats in R^n, as OMPL's ``RealVectorStateSpace`` computes it): with
+    ``key=tuple`` the walk then makes the probes of a 2-value motion itself, the
+    same floats without a call per probe. ``under_budget`` (True) says whether
+    calls now are granted by ``budget`` or only charged to it.
     """
 
     def __init__(self, is_valid, interpolate, segment_count, key=None, *, stats=None, budget=None,
-                 check_motion=None, probe=None):
+                 check_motion=None, probe=None, linear=False):
         self._is_valid = is_valid
+        self.linear = bool(linear)
         self.interpolate = interpolate
         self._probe = probe if probe is not None else interpolate
         self.segment_count = segment_count
@@ -178,6 +183,25 @@ class DiscreteWalker:
         spend = budget.spend if self.under_budget and not budget.unlimited else None
         calls = hits = 0
         try:
+            if own and self.linear and len(a) == 2:
+                # the probes of interpolate(a, b, t) inlined: a[k] + (b[k] - a[k]) * t, the same operations
+                a0, a1 = a
+                d0, d1 = b[0] - a0, b[1] - a1
+                for ts in levels:
+                    for t in ts:
+                        x = (a0 + d0 * t, a1 + d1 * t)
+                        answer = cache.get(x)
+                        if answer is None:
+                            if spend is not None:
+                                spend()
+                            calls += 1
+                            answer = cache[x] = bool(is_valid(x))
+                        else:
+                            hits += 1
+                        if not answer:
+                            counts.blocked += 1
+                            return False, t
+                levels = ()
             probe = self._probe
             for ts in levels:
                 for t in ts:
