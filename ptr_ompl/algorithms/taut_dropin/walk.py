@@ -183,29 +183,14 @@ class DiscreteWalker:
         spend = budget.spend if self.under_budget and not budget.unlimited else None
         calls = hits = 0
         try:
-            if own and self.linear and len(a) == 2:
-                # the probes of interpolate(a, b, t) inlined: a[k] + (b[k] - a[k]) * t, the same operations
-                a0, a1 = a
-                d0, d1 = b[0] - a0, b[1] - a1
-                for ts in levels:
-                    for t in ts:
-                        x = (a0 + d0 * t, a1 + d1 * t)
-                        answer = cache.get(x)
-                        if answer is None:
-                            if spend is not None:
-                                spend()
-                            calls += 1
-                            answer = cache[x] = bool(is_valid(x))
-                        else:
-                            hits += 1
-                        if not answer:
-                            counts.blocked += 1
-                            return False, t
-                levels = ()
             probe = self._probe
+            line = own and self.linear and len(a) == 2
+            # a 2-value line's probes made here, interpolate(a, b, t)'s own operations: no call per probe
+            a0, a1 = a if line else (0.0, 0.0)
+            d0, d1 = (b[0] - a0, b[1] - a1) if line else (0.0, 0.0)
             for ts in levels:
                 for t in ts:
-                    x = probe(a, b, t)
+                    x = (a0 + d0 * t, a1 + d1 * t) if line else probe(a, b, t)
                     if key is not None:
                         kx = x if own else key(x)
                         answer = cache.get(kx)
