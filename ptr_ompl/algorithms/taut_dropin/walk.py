@@ -67,21 +67,13 @@ class _Order:
         self.fractions.append([j / nd for j in mids])
         self._lo, self._hi = nlo, nhi
 
-    def chunks(self):
-        """The levels' lists in order, building the missing ones as they are reached."""
-        for i in self._indices():
-            yield self.levels[i]
-
-    def fraction_chunks(self):
-        """The levels' fractions ``j / nd`` in order, building the missing ones as they are reached."""
-        for i in self._indices():
-            yield self.fractions[i]
-
-    def _indices(self):
+    def chunks(self, fractions=False):
+        """The levels' lists (``fractions``: their ``j / nd``) in order, building the missing ones as they are reached."""
+        lists = self.fractions if fractions else self.levels
         i = 0
         while True:
-            if i < len(self.levels):
-                yield i
+            if i < len(lists):
+                yield lists[i]
                 i += 1
             elif self._lo:
                 self._grow()
@@ -176,7 +168,7 @@ class DiscreteWalker:
         if refine != 1:
             nd *= int(refine)
         order = _ORDERS.get(nd) or _order(nd)
-        levels = order.fractions if order.complete else order.fraction_chunks()
+        levels = order.fractions if order.complete else order.chunks(fractions=True)
         # valid() inlined, its counts kept in locals: this loop is where the Python time per validity call goes
         key, cache, is_valid, budget = self.key, self.cache, self._is_valid, self.budget
         own = key is tuple                   # tuples of values are their own keys
