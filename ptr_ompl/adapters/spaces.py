@@ -223,6 +223,10 @@ def _vector_arithmetic(dim: int, longest: float, factor: int) -> VectorArithmeti
             d0, d1 = a[0] - b[0], a[1] - b[1]
             return sqrt(d0 * d0 + d1 * d1)
 
+        def segment_count(a, b):         # distance() inlined: the walk asks it once a motion
+            d0, d1 = a[0] - b[0], a[1] - b[1]
+            return factor * ceil(sqrt(d0 * d0 + d1 * d1) / longest)
+
         def read(s):
             return (s[0], s[1])
 
@@ -247,8 +251,8 @@ def _vector_arithmetic(dim: int, longest: float, factor: int) -> VectorArithmeti
             for k in range(dim):
                 s[k] = v[k]
 
-    def segment_count(a, b):
-        return factor * ceil(distance(a, b) / longest)
+        def segment_count(a, b):
+            return factor * ceil(distance(a, b) / longest)
 
     return VectorArithmetic(dim, interpolate, distance, segment_count, read, write)
 

@@ -204,7 +204,7 @@ class DiscreteWalker:
         finally:
             self.stats.validity_calls += calls
             counts.cache_hits += hits
-            if spend is None:
+            if spend is None and calls:
                 budget.charge(calls)
         if self.check_motion is not None:
             counts.validator_motions += 1
