@@ -36,6 +36,23 @@ __all__ = ["TautDropIn"]
 # calls happen inside OMPL and are not in phase_calls.
 _REPRODUCED = (ob.MotionValidator, ob.DubinsMotionValidator, ob.ReedsSheppMotionValidator)
 
+# The most pieces one motion may be cut into. validSegmentCount comes from a distance that can be wrong (an SO(2)
+# value of 3*pi gives a negative one, and the unsigned count wraps to about 4.29e9): the walk and the grid states
+# would allocate without bound. The input's states are checked within bounds first; this stands for the rest.
+MAX_SEGMENTS = 1 << 24
+
+
+def _capped(count):
+    """``count(a, b)``, the segment count of a motion, refusing more than :data:`MAX_SEGMENTS` (ValueError)."""
+    def segment_count(a, b):
+        n = count(a, b)
+        if n > MAX_SEGMENTS:
+            raise ValueError(f"validSegmentCount gives {n} pieces for one motion, more than {MAX_SEGMENTS} "
+                             "(a distance that came out wrong: a value outside its bounds?)")
+        return n
+
+    return segment_count
+
 
 class TautDropIn(PathPostProcessor):
     """Greedy galloping shortcuts, corner cuts backed off from what blocked them, long shortcuts: all through ``si.isValid``.
@@ -67,7 +84,9 @@ class TautDropIn(PathPostProcessor):
     a tenth of the resolution tests, at up to ten times the calls of each
     accepted motion). ``max_calls`` (validity calls; ``max_checks`` is its
     deprecated name) and ``max_time`` (seconds): when a budget runs out the
-    search stops, the pieces not yet tested are tested, and the best valid
+    search stops, the pieces not yet tested are tested (all the input's
+    motions when it stops before any shortcut: their validity calls are
+    charged beyond the budget, as the input's states are), and the best valid
     path so far is returned. The rules'
     numbers are the schedule's (``ptr_ompl.algorithms.taut_dropin.METRIC``, or
     ``NONMETRIC`` where the space is no metric space). ``last_stats`` holds the
@@ -132,7 +151,7 @@ class TautDropIn(PathPostProcessor):
                 space.interpolate(a, b, t, scratch)
                 return scratch
 
-            return taut_dropin(states, is_valid, interpolate, si.distance, space.validSegmentCount,
+            return taut_dropin(states, is_valid, interpolate, si.distance, _capped(space.validSegmentCount),
                                schedule=schedule, recheck=self.recheck, key=state_key(si),
                                budget=core.budget, stats=core.stats,
                                check_motion=si.checkMotion if custom else None, probe=probe)
@@ -169,7 +188,7 @@ class TautDropIn(PathPostProcessor):
                 write(other, b)
                 return si.checkMotion(scratch, other)
 
-        out = taut_dropin(values, valid, ops.interpolate, ops.distance, ops.segment_count, schedule=schedule,
+        out = taut_dropin(values, valid, ops.interpolate, ops.distance, _capped(ops.segment_count), schedule=schedule,
                           recheck=self.recheck, key=tuple, budget=core.budget, stats=core.stats,
                           check_motion=check_motion, linear=True)
         own = {id(v): s for v, s in zip(values, states)}     # `values` stays alive: the ids are its tuples'
