@@ -44,7 +44,7 @@ from .paths import check_path_states, path_from_array, read_planar_path, write_s
 from .spaces import SpaceTraits, space_traits
 from .validators import polygon_validator_of
 
-__all__ = ["CheckingCore", "PathInput", "exact_polygon_route", "check_set_up", "SETUP_RULE"]
+__all__ = ["CheckingCore", "PathInput", "exact_polygon_route", "check_set_up", "SETUP_RULE", "validity_test"]
 
 SETUP_RULE = ("si was never set up (si.isSetup() is False and its space's validSegmentCount is 0): call ss.setup() "
               "(or si.setup()) first: without it si.checkMotion tests end states only, so no shortcut could be trusted")
@@ -81,6 +81,22 @@ def exact_polygon_route(si: ob.SpaceInformation) -> tuple[PolygonMap | None, flo
     if validator is None:
         return None, 0.0
     return validator.world, validator.min_clearance
+
+
+def validity_test(si: ob.SpaceInformation):
+    """``test(state) -> bool``: what ``si.isValid`` calls, the validity checker in force's ``isValid``, called directly.
+
+    ``si.isValid(s)`` is ``checker.isValid(s)`` in C++; from Python, the
+    bound call into OMPL and back into a Python checker costs ~1.2 us more
+    than calling the checker's ``isValid`` (measured on the ompl 2.0.1
+    wheel: 1.53 against 0.28 us with a trivial Python checker). Same
+    checker, same answers; ``si.isValid`` itself where there is no checker
+    or ``si`` is a subclass that overrides it.
+    """
+    checker = si.getStateValidityChecker()
+    if checker is None or type(si).isValid is not ob.SpaceInformation.isValid:
+        return si.isValid
+    return checker.isValid
 
 
 @dataclass
@@ -250,12 +266,17 @@ class CheckingCore:
         xy = data.xy
         assert xy is not None
         new_xy = np.asarray(new_xy, dtype=float)
-        if new_xy.shape == xy.shape and np.array_equal(new_xy, xy):
+        # The comparisons and the length on Python floats: on a path of a few dozen rows numpy's cost per
+        # call (~3-7 us for each array_equal, hypot, diff and sum) is most of the gate's time.
+        rows, new_rows = xy.tolist(), new_xy.tolist()
+        if new_xy.shape == xy.shape and new_rows == rows:
             return False
-        if not (len(new_xy) >= 2 and np.array_equal(new_xy[0], xy[0]) and np.array_equal(new_xy[-1], xy[-1])):
+        if not (len(new_rows) >= 2 and new_xy.shape[1:] == xy.shape[1:] and new_rows[0] == rows[0]
+                and new_rows[-1] == rows[-1]):
             return self._refuse(f"moved an end of the path ({tuple(xy[0])} -> {tuple(new_xy[0])}, "
                                 f"{tuple(xy[-1])} -> {tuple(new_xy[-1])})")
-        length = float(np.hypot(*np.diff(new_xy, axis=0).T).sum())
+        hypot = math.hypot
+        length = sum(hypot(x1 - x0, y1 - y0) for (x0, y0), (x1, y1) in zip(new_rows[:-1], new_rows[1:]))
         if length > data.length * (1.0 + LONGER_TOLERANCE) + LONGER_TOLERANCE:
             return self._refuse(f"returned a longer path ({length:.12g} > {data.length:.12g})")
         path_from_array(self.si, new_xy, into=path)     # the path keeps its own si (docs/api.md)

@@ -39,10 +39,12 @@ class _Order:
     of one depth, in order, before the next), each level a list, built when a walk first needs it (a
     blocked motion needs the first few) and kept: iterate :meth:`chunks` for the lists in order."""
 
-    __slots__ = ("levels", "_lo", "_hi")
+    __slots__ = ("levels", "fractions", "nd", "_lo", "_hi")
 
     def __init__(self, nd):
         self.levels = []
+        self.fractions = []      # the levels' j / nd, as the walk computes them
+        self.nd = nd
         self._lo, self._hi = ([1], [nd - 1]) if nd >= 2 else ([], [])
 
     @property
@@ -61,14 +63,17 @@ class _Order:
                 nlo.append(m + 1)
                 nhi.append(b)
         self.levels.append(mids)
+        nd = self.nd
+        self.fractions.append([j / nd for j in mids])
         self._lo, self._hi = nlo, nhi
 
-    def chunks(self):
-        """The levels' lists in order, building the missing ones as they are reached."""
+    def chunks(self, fractions=False):
+        """The levels' lists (``fractions``: their ``j / nd``) in order, building the missing ones as they are reached."""
+        lists = self.fractions if fractions else self.levels
         i = 0
         while True:
-            if i < len(self.levels):
-                yield self.levels[i]
+            if i < len(lists):
+                yield lists[i]
                 i += 1
             elif self._lo:
                 self._grow()
@@ -77,7 +82,8 @@ class _Order:
 
 
 _ORDERS: dict[int, _Order] = {}   # nd -> _Order, shared by every walk: the segment counts of one space recur
-_ORDERS_MAX = 1 << 16    # nd values kept at most (about 64 MB at the worst; a bounded space's counts are fewer)
+_ORDERS_MAX = 1 << 15    # nd values kept at most (about 64 MB at the worst: indices and fractions; a bounded
+                         # space's counts are fewer)
 
 
 def _order(nd):
@@ -97,13 +103,19 @@ class DiscreteWalker:
     hashable key of a state (None: no cache); ``check_motion(a, b)``, when
     given, must also accept every motion (a motion validator of the user's);
     ``probe(a, b, t)`` gives a state for one validity test only (it may be a
-    reused scratch state; default ``interpolate``). ``under_budget`` (True)
-    says whether calls now are granted by ``budget`` or only charged to it.
+    reused scratch state; default ``interpolate``). ``key=tuple`` says the states
+    are tuples of values already: each is its own key. ``linear=True`` promises
+    that ``interpolate(a, b, t)`` is ``a[k] + (b[k] - a[k]) * t`` for every value
+    (tuples of floats in R^n, as OMPL's ``RealVectorStateSpace`` computes it): with
+    ``key=tuple`` the walk then makes the probes of a 2-value motion itself, the
+    same floats without a call per probe. ``under_budget`` (True) says whether
+    calls now are granted by ``budget`` or only charged to it.
     """
 
     def __init__(self, is_valid, interpolate, segment_count, key=None, *, stats=None, budget=None,
-                 check_motion=None, probe=None):
+                 check_motion=None, probe=None, linear=False):
         self._is_valid = is_valid
+        self.linear = bool(linear)
         self.interpolate = interpolate
         self._probe = probe if probe is not None else interpolate
         self.segment_count = segment_count
@@ -123,7 +135,8 @@ class DiscreteWalker:
 
     def valid(self, x):
         """Whether the state ``x`` is valid (one validity call, or a cache hit)."""
-        k = self.key(x) if self.key is not None else None
+        key = self.key
+        k = None if key is None else x if key is tuple else key(x)
         if k is not None:
             hit = self.cache.get(k)
             if hit is not None:
@@ -151,18 +164,27 @@ class DiscreteWalker:
         if not self.valid(b):
             counts.blocked += 1
             return False, 1.0
-        nd = int(self.segment_count(a, b)) * int(refine)
-        order = _order(nd)
-        levels = order.levels if order.complete else order.chunks()
+        nd = int(self.segment_count(a, b))
+        if refine != 1:
+            nd *= int(refine)
+        order = _ORDERS.get(nd) or _order(nd)
+        levels = order.fractions if order.complete else order.chunks(fractions=True)
         # valid() inlined, its counts kept in locals: this loop is where the Python time per validity call goes
-        probe, key, cache, is_valid, spend = self._probe, self.key, self.cache, self._is_valid, self._spend()
+        key, cache, is_valid, budget = self.key, self.cache, self._is_valid, self.budget
+        own = key is tuple                   # tuples of values are their own keys
+        spend = budget.spend if self.under_budget and not budget.unlimited else None
         calls = hits = 0
         try:
-            for level in levels:
-                for j in level:
-                    x = probe(a, b, j / nd)
+            probe = self._probe
+            line = own and self.linear and len(a) == 2
+            # a 2-value line's probes made here, interpolate(a, b, t)'s own operations: no call per probe
+            a0, a1 = a if line else (0.0, 0.0)
+            d0, d1 = (b[0] - a0, b[1] - a1) if line else (0.0, 0.0)
+            for ts in levels:
+                for t in ts:
+                    x = (a0 + d0 * t, a1 + d1 * t) if line else probe(a, b, t)
                     if key is not None:
-                        kx = key(x)
+                        kx = x if own else key(x)
                         answer = cache.get(kx)
                         if answer is None:
                             if spend is not None:
@@ -178,12 +200,12 @@ class DiscreteWalker:
                         answer = bool(is_valid(x))
                     if not answer:
                         counts.blocked += 1
-                        return False, j / nd
+                        return False, t
         finally:
             self.stats.validity_calls += calls
             counts.cache_hits += hits
-            if spend is None:
-                self.budget.charge(calls)
+            if spend is None and calls:
+                budget.charge(calls)
         if self.check_motion is not None:
             counts.validator_motions += 1
             if not self.check_motion(a, b):
