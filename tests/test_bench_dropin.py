@@ -132,7 +132,7 @@ def test_json_and_csv_carry_the_new_columns(tmp_path, capsys):
     assert data["config"]["budgets"] == [50, "none"]
     summary = data["maps"]["wall"]["methods"]["PTR"]
     assert summary["validity_calls_mean"] > 0 and summary["collides_10x_fraction"] is not None
-    rows = list(csv.DictReader((out / "r.csv").open()))
+    rows = list(csv.DictReader((out / "r.csv").read_text(encoding="utf-8").splitlines()))
     assert set(NEW_FIELDS) <= set(rows[0])
     assert all(r["validity_calls"] for r in rows)
     assert [r["motion_checks"] for r in rows if r["method"] == "reduceVertices"] == [""]

@@ -227,7 +227,7 @@ def test_cli_writes_every_output_and_ompl_parses_the_log(tmp_path, capsys):
     result = json.loads((out / "r.json").read_text())
     assert list(result["maps"]) == ["wall", "map3"]
 
-    rows = list(csv.DictReader((out / "r.csv").open()))
+    rows = list(csv.DictReader((out / "r.csv").read_text(encoding="utf-8").splitlines()))
     assert len(rows) == 2 * 2 * 3                                  # maps x trials x (RRT, PTR, simplify)
     ptr_rows = [r for r in rows if r["map"] == "wall" and r["method"] == "PTR"]
     assert [float(r["length"]) for r in ptr_rows] == [run["methods"]["PTR"]["length"]
@@ -296,3 +296,4 @@ def test_bundled_map_trial_is_valid_for_every_method():
         assert summary["length_mean"] >= entry["optimal_length"] - 1e-6, name
     assert entry["methods"]["PTR"]["length_mean"] <= entry["methods"]["RRT"]["length_mean"]
     assert entry["map"] == load_map("map2").to_dict()
+

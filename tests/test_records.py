@@ -99,7 +99,7 @@ def test_from_dict_reads_every_kind_of_outcome():
 
 def test_the_csv_has_one_column_per_record_field_and_the_records_values(result, tmp_path):
     write_csv(result, tmp_path / "r.csv")
-    rows = list(csv.DictReader((tmp_path / "r.csv").open()))
+    rows = list(csv.DictReader((tmp_path / "r.csv").read_text(encoding="utf-8").splitlines()))
     header = list(rows[0])
     assert [f.name for f in dataclasses.fields(PathRecord)] == header[7:7 + len(dataclasses.fields(PathRecord))]
     assert "checks" not in header and "valid" not in header          # each field once, under one name
