@@ -30,6 +30,7 @@ def test_the_worst_trial_and_the_medians_are_pooled_over_the_maps():
     assert figures["max"] == 1.5
     assert math.isclose(figures["p95"], 1.025)     # numpy's linear percentile, as the bench's: 1 + 0.05 x 0.5
     assert math.isclose(figures["mean"], (19 + 1.5) / 20)
+    assert figures["inverse max"] == 1.0            # TautDropIn was never shorter than simplifyMax here
     assert math.isclose(figures["length"], (19 * 10 + 15) / 20 / 10)
     assert figures["calls"] == 1.0 and figures["time"] == 1.0     # medians: one trial does not move them
     assert figures["10x"] == "1 / 18"
@@ -42,3 +43,9 @@ def test_a_world_with_no_solved_trial_has_empty_cells():
     figures = pooled(result(unsolved=3))
     assert figures == {"solved": 0}
     assert row("w", "RRT", figures)[2:4] == ["0", ""]
+
+
+def test_the_inverse_maximum_is_the_trial_simplifymax_loses_by_most():
+    even = {m: 10.0 for m in METHODS}
+    figures = pooled(result(record(dict(even, TautDropIn=8.0)), record(dict(even, TautDropIn=12.0)), unsolved=0))
+    assert math.isclose(figures["inverse max"], 1.25) and math.isclose(figures["max"], 1.2)
