@@ -11,6 +11,10 @@ trials) and its median per-trial ratio of validity calls, plus the results colli
   with an empty cache, so its calls are an upper bound of an in-place second round);
 * ``round2-inplace``: the same second round inside the one call, just before the final gate (steps 2-4
   over the cut path, the cache warm; the jumps' path becomes the gate's fallback);
+* ``r2:KEY=VALUE,...``: a second round of steps 2-4 in place, gated and bounded (:func:`gated_variant`:
+  ``gain`` of step 3 over the jumps, ``last`` sweep's gain, ``jgain`` of the second jumps, ``accept``,
+  ``share`` of the first round's calls, ``dense`` and ``bis`` of the second jumps); it prints what each
+  call's first round left and what the second did;
 * ``partial``: OMPL's ``partialShortcutPath`` after TautDropIn (shortcuts that move one coordinate
   between two points of the path, V. Hartmann et al. 2023 found them to pay most in joint spaces);
 * ``then-simplifyMax`` (diagnosis): simplifyMax over TautDropIn's result;
@@ -58,6 +62,26 @@ What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-
   0.77x, 1); but chain 10 RRT (8 solved) mean 1.009, max 1.194 at 0.83x (trial 0 unchanged, trial 7
   1.054): the shorter jump path is not the one that cuts shorter there. Box 6 2 doors 10 trials 0.998,
   max 1.021 at 0.83x, 10x 4 (TautDropIn 0.999, 1.015, 0.68x, 3; simplifyMax 4). Not taken either.
+* The gated second rounds (``r2:...``), seed 0, per-trial ratio max, mean, median calls, 10x (simplifyMax's):
+  every round run (``r2:gain=0``): chain 1.000, 0.934, 0.88x, 10 (5); panda 1.039, 0.917, 1.06x, 4 (4);
+  doors 1.000, 0.988, 0.94x, 7 (4). Its jumps without bisection (``bis=0``): chain 1.001 at 0.79x, panda
+  1.042 at 0.98x, doors 1.000 at 0.84x but 10x 5. Kept only where it gains 5% (``accept=0.05``): chain
+  1.012 at 0.87x, 10x 6 (TautDropIn 6); panda unchanged at 0.99x (the calls are spent anyway); doors
+  unchanged at 0.84x. Gated on step 3's gain over the jumps (``gain=0.2``): fires on most Panda trials
+  (gains 12-30%), 1.02x. Gated on the second jumps' gain (``jgain=0.03``): never fires on the chain's
+  trial 0, whose second jumps gain 0.7% and whose second cuts then gain 28%. Bounded to half the first
+  round's calls (``share=0.5``): trial 0 only to 1.114. Gated on the last corner sweep's gain
+  (``last=0.005``: the cuts had not converged): chain 1.012, 0.942, 0.74x, 7 (TautDropIn 7, simplifyMax
+  5); panda unchanged at 0.78x (fires on 1 of 15); doors 1.004, 0.994, 0.72x, 4 (4); arm 7 workcell,
+  ``--checker discrete`` paper maps and Dubins map1-2 unchanged. Kept only where the round saves 5%
+  (``last=0.005,accept=0.05``; it fired on 59 of the 120 box detours of tests/test_dropin.py's standoff
+  test, and kept every round, 42 results clipped against 13): chain 1.012, 0.943, 0.78x, 10x 6 (8 solved;
+  TautDropIn 1.194, 0.985, 0.69x, 6; simplifyMax 4); panda and doors lengths unchanged at 0.78x and 0.72x
+  (0.77x, 0.68x). Not taken into TautDropIn: on the doors, where a round fires on 3 of 10 paths and is
+  never kept, the median time ratio went to 1.09x and 1.01x simplifyMax's in two serial runs, against 0.91x
+  and 0.88x with one round. Its first sweep does not tell a round worth keeping from the rest (it saved
+  1.46% on the chain's trial 0 and 1.27-1.78% on the doors), so stopping a round early lost the chain's fix.
+  More corner sweeps instead (``max_sweeps=10``, ``20``): chain trial 0 1.172; doors max 1.015 -> 1.004.
 """
 
 from __future__ import annotations
@@ -83,6 +107,7 @@ ROUND2_GAIN = 0.1          # a second round only where the first shortened the p
 REFERENCE = "simplifyMax"
 
 STEP_LENGTHS: list[dict] = []          # per TautDropIn call of the 'steps' variant: the length after each step
+ROUND_LOG: dict[str, list] = {}        # per gated variant (r2:...), per call: what the first round left, what the second did
 
 
 def _length(si, states):
@@ -213,6 +238,126 @@ class _Round2InPlace(TautDropIn):
             shortcutter.Shortcutter.final_gate = original
 
 
+def _gated_round(runner, base, gain, share=0.0, accept=0.0, dense=None, bisections=None, log=None, jgain=0.0, last=-1.0):
+    """A second round of steps 2-4, in place, only where step 3 gained more than ``gain`` of the jumps' length.
+
+    The corner cuts gaining much says the jumps' route was far from taut, so a second pass of jumps over the cut
+    path may cross what the first could not. Its validity calls are bounded by ``share`` times the first
+    round's (0: unbounded; when the bound runs out the path so far stands, every motion of it tested). Its
+    result is kept only if it is shorter than the first round's by more than ``accept`` of the length (else
+    the first round's path stands: fewer new tight motions). ``dense`` and ``bisections`` (None: the
+    schedule's) are the second round's jumps' ``dense`` and ``jump_bisections``. Returns the gate's fallback.
+    """
+    from ptr_ompl.algorithms.budget import Budget
+    distance = runner.distance
+    jumps, current = base.length(distance), runner.path.length(distance)
+    record = {"input": path_length(runner.points, distance), "jumps": jumps, "cuts": current,
+              "n_in": len(runner.points), "n_jumps": len(base.states), "n_cuts": len(runner.path.states),
+              "calls1": runner.stats.validity_calls, "sweeps": runner.counts.sweeps,
+              "last": (runner.__dict__.get("sweep_gains") or [0.0])[-1]}
+    if record["last"] <= last:
+        gain = 2.0                       # the cuts converged: no second round
+    if log is not None:
+        log.append(record)
+    if jumps - current <= gain * jumps or len(runner.path) < 3:
+        return base
+    walker, outer, schedule = runner.walker, runner.walker.budget, runner.schedule
+    first = SegmentPath(list(runner.path.states), list(runner.path.segs))
+    if share:
+        cap = max(1, int(share * runner.stats.validity_calls))
+        if outer.max_count is not None:
+            cap = min(cap, max(0, outer.max_count - outer.used))
+        walker.budget = Budget(cap, unit="max_calls")
+    if bisections is not None:
+        runner.schedule = dataclasses.replace(schedule, jump_bisections=bisections)
+    before = runner.stats.validity_calls
+    fallback = base
+    try:
+        try:
+            again = runner._jump_round(runner.path, schedule.dense if dense is None else dense)
+        except ValueError:               # a piece of the cut path failed its own walk: the first round stands
+            return base
+        runner.schedule = schedule
+        record["calls2_jumps"] = runner.stats.validity_calls - before
+        length = again.length(distance)
+        record["jumps2"] = length
+        if length >= (1.0 - jgain) * current:
+            return base                  # the second jumps found no new route: no second cuts
+        runner.path = again
+        fallback = SegmentPath(list(again.states), list(again.segs))
+        runner.corner_cuts(length)
+        if schedule.long_tests and runner.long_shortcuts():
+            runner.corner_cuts(runner.path.length(distance))
+    except Exhausted:
+        pass
+    finally:
+        runner.schedule = schedule
+        if walker.budget is not outer:
+            walker.budget = outer
+            outer.used += runner.stats.validity_calls - before
+        record["calls2"] = runner.stats.validity_calls - before
+        record["round2"] = runner.path.length(distance)
+    if fallback is not base and runner.path.length(distance) > (1.0 - accept) * current:
+        runner.path = first              # the second round gained too little: the first round's path stands
+        return base
+    return fallback
+
+
+def gated_variant(text):
+    """``r2:KEY=VALUE,...`` (keys gain, share, accept, dense, bis, jgain): TautDropIn with :func:`_gated_round`.
+
+    ``jgain``: the second round's jumps must be shorter than the first round's cut path by more than this share
+    of it, else the second round stops there (no second cuts) and the first round's path stands."""
+    opts = dict(item.split("=") for item in text[3:].split(",") if item)
+    gain, share, accept, jgain = (float(opts.get(k, d)) for k, d in (("gain", 0.2), ("share", 0), ("accept", 0),
+                                                                     ("jgain", 0)))
+    last = float(opts.get("last", -1.0))
+    dense = int(opts["dense"]) if "dense" in opts else None
+    bisections = int(opts["bis"]) if "bis" in opts else None
+
+    class _Gated(TautDropIn):
+        name = f"TautDropIn+{text}"
+
+        def shorten_states(self, core, states):
+            original = shortcutter.Shortcutter.final_gate
+
+            def gate(runner, base):
+                try:
+                    base = _gated_round(runner, base, gain, share, accept, dense, bisections,
+                                        ROUND_LOG.setdefault(self.name, []), jgain, last)
+                except Exhausted:
+                    runner.stats.stopped = runner.walker.budget.stopped
+                return original(runner, base)
+
+            sweeps = shortcutter.Shortcutter.corner_cuts
+
+            def corner_cuts(runner, current):
+                # the same sweeps one at a time, each one's gain recorded (the last: did the cuts converge?)
+                schedule = runner.schedule
+                runner.schedule = dataclasses.replace(schedule, max_sweeps=1)
+                gains = runner.__dict__.setdefault("sweep_gains", [])
+                try:
+                    for _ in range(schedule.max_sweeps):
+                        before = current
+                        current = sweeps(runner, current)
+                        gains.append((before - current) / before)
+                        if before - current <= schedule.tolerance * before:
+                            break
+                finally:
+                    runner.schedule = schedule
+                return current
+
+            shortcutter.Shortcutter.final_gate = gate
+            shortcutter.Shortcutter.corner_cuts = corner_cuts
+            try:
+                return super().shorten_states(core, states)
+            finally:
+                shortcutter.Shortcutter.final_gate = original
+                shortcutter.Shortcutter.corner_cuts = sweeps
+
+    return _Gated
+
+
 def _reversed(path):
     """``path`` (a SegmentPath) walked the other way: its segments on the same motions, ends swapped."""
     segs = [Segment(seg.y, seg.x, seg.n, seg.n - seg.i1, seg.n - seg.i0) for seg in reversed(path.segs)]
@@ -279,7 +424,7 @@ def summarize(result, methods):
     """Per method: (trials, mean, p95, max of the per-trial length ratio, median calls ratio, 10x collisions, worst)."""
     rows = {}
     for name in methods:
-        ratios, calls, worst, c10 = [], [], [], 0
+        ratios, calls, times, worst, c10 = [], [], [], [], 0
         for map_name, entry in result["maps"].items():
             for run in entry["runs"]:
                 got, ref = run["methods"].get(name), run["methods"].get(REFERENCE)
@@ -287,13 +432,15 @@ def summarize(result, methods):
                     continue
                 ratios.append(got["length"] / ref["length"])
                 calls.append(got["validity_calls"] / max(1, ref["validity_calls"]))
+                if got.get("time_ms") and ref.get("time_ms"):
+                    times.append(got["time_ms"] / ref["time_ms"])
                 worst.append((ratios[-1], map_name, run["trial"], run["seed"]))
                 c10 += bool(got.get("collides_10x"))
         if not ratios:
             continue
         p95 = float(np.percentile(ratios, 95))           # numpy's linear percentile, as the bench's report
         rows[name] = (len(ratios), statistics.mean(ratios), p95, max(ratios), statistics.median(calls), c10,
-                      sorted(worst)[-3:])
+                      sorted(worst)[-3:], statistics.median(times) if times else float("nan"))
     return rows
 
 
@@ -317,7 +464,8 @@ def main(argv=None):
     parser.add_argument("bench", nargs=argparse.REMAINDER, help="-- then ptr-ompl bench's arguments")
     args = parser.parse_args(argv)
     bench = [a for a in args.bench if a != "--"]
-    classes = [VARIANTS[v] if v in VARIANTS else schedule_variant(v) for v in args.variants]
+    classes = [VARIANTS[v] if v in VARIANTS else gated_variant(v) if v.startswith("r2:") else schedule_variant(v)
+               for v in args.variants]
     methods = ["TautDropIn"] + [cls.name for cls in classes] + [REFERENCE]
     for cls in classes:
         register_post_processor(cls.name, cls)
@@ -327,9 +475,9 @@ def main(argv=None):
         if status:
             return status
         result = json.loads(out.read_text())
-    print(f"\nper trial / {REFERENCE}: trials, length ratio mean, p95, max; median calls ratio; results colliding at 10x")
-    for name, (n, mean, p95, top, calls, c10, worst) in summarize(result, methods).items():
-        print(f"{name:22s} {n:4d} {mean:7.3f} {p95:7.3f} {top:7.3f} {calls:7.2f} {c10:4d}   worst: "
+    print(f"\nper trial / {REFERENCE}: trials, length ratio mean, p95, max; median calls ratio; median time ratio; results colliding at 10x")
+    for name, (n, mean, p95, top, calls, c10, worst, times) in summarize(result, methods).items():
+        print(f"{name:22s} {n:4d} {mean:7.3f} {p95:7.3f} {top:7.3f} {calls:7.2f} {times:7.2f} {c10:4d}   worst: "
               + ", ".join(f"{m} trial {t} ({r:.3f})" for r, m, t, _ in worst))
     print("\nTautDropIn's worst trials, every method's length:")
     for m, trial, seed, lengths in worst_trials(result, methods):
@@ -340,6 +488,12 @@ def main(argv=None):
         print(f"\nlengths after each step of {_Steps.name} (input, step 2's jumps, steps 3-4, the result):")
         for (m, trial), rec in zip(order, STEP_LENGTHS):
             print(f"  {m} trial {trial}: " + " ".join(f"{key} {value:.4g}" for key, value in rec.items()))
+    for name, log in ROUND_LOG.items():
+        order = [(m, run["trial"]) for m, entry in result["maps"].items() for run in entry["runs"]
+                 if run.get("solved") and "length" in (run["methods"].get(name) or {})]
+        print(f"\n{name}, per call: lengths (input, jumps, cuts, second round), vertices (input, jumps, cuts), calls")
+        for (m, trial), rec in zip(order, log):
+            print(f"  {m} trial {trial}: " + " ".join(f"{k} {v:.4g}" for k, v in rec.items()))
     return 0
 
 
