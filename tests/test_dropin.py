@@ -241,6 +241,37 @@ def test_the_walks_inlined_line_probes_are_interpolates(seed):
     assert results[0] == results[1]
 
 
+def test_a_next_round_runs_only_where_the_cuts_had_not_converged():
+    # A zig-zag beside a wall. With one corner sweep allowed, the sweep still gains much when it is stopped:
+    # the cuts have not converged, so steps 2-4 run again over the cut path (jumps over its grid states,
+    # then cuts): shorter, valid, and that round's jumps are the gate's fallback. A round_gain above what the
+    # sweep gained, or rounds=1, runs none and returns the one-round path; a space without cuts runs none.
+    free = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 8.0)
+    count = lambda a, b: max(1, math.ceil(math.dist(a, b) / 0.1))
+    pts = [(1.0, 1.0), (2.0, 5.0), (1.0, 9.0), (3.0, 8.5), (5.0, 9.5), (7.0, 8.5), (9.0, 9.0), (8.0, 5.0),
+           (9.0, 1.0)]
+    length = lambda q: sum(math.dist(q[i], q[i + 1]) for i in range(len(q) - 1))
+    one_sweep = dataclasses.replace(METRIC, max_sweeps=1, long_tests=0)
+    runs = {}
+    for name, schedule in {"two": one_sweep, "gated": dataclasses.replace(one_sweep, round_gain=0.99),
+                           "one": dataclasses.replace(one_sweep, rounds=1)}.items():
+        stats = Stats()
+        runs[name] = (taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, schedule=schedule,
+                                  stats=stats), stats)
+    out, stats = runs["two"]
+    assert stats.extras.rounds == 1 and not stats.extras.fallback
+    assert length(out) < length(runs["one"][0]) - 1e-6
+    for a, b in zip(out[:-1], out[1:]):
+        assert all(free(_lin(a, b, j / count(a, b))) for j in range(count(a, b) + 1))
+    assert sum(stats.extras.phase_calls.values()) == stats.validity_calls
+    for name in ("gated", "one"):
+        assert runs[name][1].extras.rounds == 0 and runs[name][0] == runs["one"][0]
+    stats = Stats()
+    taut_dropin(pts, free, _lin, math.dist, count, key=lambda s: s, stats=stats,
+                schedule=dataclasses.replace(METRIC, max_sweeps=0, rounds=2))
+    assert stats.extras.rounds == 0
+
+
 def test_long_shortcuts_largest_saving_first_within_the_budget():
     count = lambda a, b: max(1, math.ceil(math.dist(a, b)))
     wall = lambda p: not (4.0 < p[0] < 6.0 and p[1] < 5.0)       # blocks the bottom line only

@@ -42,7 +42,8 @@ class DropInCounts:
     ``"gate"``) to the validity calls it made; ``blocked`` counts the motion
     tests that found an invalid state; ``cache_hits`` the state tests its
     cache answered (no call); ``sweeps`` and ``cuts`` the corner sweeps and
-    the cuts taken; ``gate_splits`` the pieces the final gate refused and
+    the cuts taken; ``rounds`` the next rounds of steps 2-4 run (the cuts
+    had not converged); ``gate_splits`` the pieces the final gate refused and
     split at a grid state, ``gate_restores`` the stretches it gave back to
     the path of the greedy jumps (step 2); ``fallback`` is True when the
     whole result is that path (or the input) because a longer one came out;
@@ -55,6 +56,7 @@ class DropInCounts:
     cache_hits: int = 0
     sweeps: int = 0
     cuts: int = 0
+    rounds: int = 0
     gate_splits: int = 0
     gate_restores: int = 0
     fallback: bool = False

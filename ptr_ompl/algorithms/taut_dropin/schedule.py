@@ -60,6 +60,21 @@ class Schedule:
     long_gain: float = 0.05     # share of the length a long shortcut must save (less is tightening: left to the cuts;
                                 # measured: results clipping a box corner 33/120 at 0.01, 10/120 at 0.05, 9/120
                                 # without long shortcuts)
+    # -- a second round of steps 2-4 over the cut path
+    rounds: int = 2             # rounds of steps 2-4 at most. The cuts are local: where the greedy jumps committed to a
+                                # winding route, cuts stall in its corners and more sweeps do not leave them (10-link
+                                # chain, RRT, seed 0, trial 0: 1.194x simplifyMax's length, 1.172x with 20 sweeps);
+                                # jumps again over the cut path's grid states give the cuts new corners (1.012x)
+    round_gain: float = 5e-3    # share of the length the last corner sweep must still have gained for a next round:
+                                # the cuts had not converged. Elsewhere a second round gains 0-1% at 0.2-0.6x the first
+                                # round's calls (measured: every round run, 1.02x simplifyMax's calls on a Panda query
+                                # that this rule leaves at 0.78x; at 1e-2 the chain's trial 0, 0.66%, is missed)
+    round_bisections: int = 0   # the next round's jumps take the farthest free probe as it is (its cuts recover the
+                                # rest): 3 rounds cost 1.04x simplifyMax's calls on the Panda query without the gate
+    round_keep: float = 0.05    # share of the length a next round must save to be kept, else the path before it
+                                # stands: its jumps run between states that already hug the obstacles, and their
+                                # free motions graze corners no blocked probe warns of (the standoff test's box
+                                # detours: 42/120 results clip with every round kept, 13/120 with one round)
     # -- the standoff (steps 2 and 3): a motion limited by a blocked one backs off
     margin: int = 1             # grid pieces it backs off at least: one piece is one validator step, the least that
                                 # moves its states off the ones that just passed
@@ -98,6 +113,7 @@ METRIC = Schedule()
 # bench's paper maps with a 20 px radius it is 1.9-2.6% longer than simplifyMax's at 0.68-0.78x its calls, and one
 # sweep of cuts made it shorter but at more calls than simplifyMax's (docs/results-spaces.md).
 NONMETRIC = Schedule(
+    rounds=1,             # no corner cuts to stall: a next round would be the jumps again, a walk of the path
     standoff=0.0,         # the standoff's distances to a line need a metric: the margin alone
     jump_bisections=0,    # the farthest free probe is taken as it is: each bisection round costs a free motion
     max_sweeps=0,         # no corner cuts (above)

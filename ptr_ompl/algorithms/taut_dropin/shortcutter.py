@@ -39,13 +39,20 @@ same names):
    nearest states both paths share. Every cut that passes is kept; the
    result is never longer than the path of step 2.
 
+Where the last corner sweep still gained more than ``round_gain`` of the
+length (the cuts had not converged), steps 2-4 run again over the cut path
+(``rounds`` at most): the jumps over its grid states, without bisection
+(``round_bisections``), give the cuts new corners; that jump path is then the
+final gate's fallback. The round is kept only where it saved more than
+``round_keep`` of the length.
+
 In steps 2 and 3 every motion limited by a blocked one backs off by the
 standoff (:mod:`.standoff`, the safety rule). ``recheck`` > 1 adds a walk on
 ``recheck`` times as many states to every accepted motion (off by default: on
 the generated mazes it cost more calls than simplifyMax's total and still
-collided at 10x in every result; the standoff did not). One round of steps
-2-4: a second round's jumps over the cut path cost a full walk of it and were
-not measured to pay.
+collided at 10x in every result; the standoff did not). A second round of
+steps 2-4 runs only where the cuts had not converged: run on every path it
+cost 1.02x simplifyMax's calls on a Panda query and gained 0-1% there.
 
 Budget (validity calls, and seconds): when it runs out, the search stops (in
 step 2: the input is returned unchanged, once every input motion has been
@@ -61,6 +68,7 @@ not hit the motion's states), step 2 runs again over the input's vertices only.
 from __future__ import annotations
 
 import heapq
+from dataclasses import replace
 
 from ..budget import Budget, Exhausted
 from ..options import check_int
@@ -99,6 +107,8 @@ class Shortcutter:
         self.recheck = recheck
         self.stats, self.counts = walker.stats, walker.counts
         self.path = SegmentPath.of_input(points, self.segment_count)
+        self.sweep_gain = 0.0      # share of the length the last corner sweep gained
+        self.fallback = None       # step 2's path, or the last round's jumps: the final gate's fallback
 
     def run(self):
         """Steps 1 to 5; the shortened path's states (``points`` itself when nothing was gained)."""
@@ -120,14 +130,18 @@ class Shortcutter:
             # stands for a space whose distance breaks it: the input is returned, never a longer path.
             self.counts.fallback = True
             return points
+        self.fallback = base                         # the gate's: the last round's jumps
         try:
             self.corner_cuts(base.length(distance))
             if self.schedule.long_tests and self.long_shortcuts():
                 self.corner_cuts(self.path.length(distance))
+            for _ in range(self.schedule.rounds - 1):
+                if not self.next_round():
+                    break
         except Exhausted:
             self.stats.stopped = self.walker.budget.stopped
-        self._tally("cuts")                          # steps 3 and 4
-        return self.final_gate(base)
+        self._tally("cuts")                          # steps 3 and 4, and any next round
+        return self.final_gate(self.fallback)
 
     def _tally(self, phase):
         """Charge the validity calls made since the last tally to ``phase`` in ``phase_calls``."""
@@ -305,9 +319,52 @@ class Shortcutter:
                 added = path.cut(i, k, p, q, Segment.motion(p, q, self.segment_count))
                 current -= gain
                 i += max(1, added)
+            self.sweep_gain = (before - current) / before if before > 0 else 0.0
             if before - current <= schedule.tolerance * before:
                 break
         return current
+
+    # -- a next round of steps 2-4 --------------------------------------------------------------------------
+
+    def next_round(self):
+        """Steps 2-4 again over the cut path, where the last corner sweep still gained more than ``round_gain``.
+
+        The jumps run over the cut path's grid states (``round_bisections``
+        rounds of bisection), then the corner cuts and long shortcuts. The
+        new jumps' path becomes the final gate's fallback (its motions are
+        tested, and it is no longer than the cut path). The round is kept
+        only if it saved more than ``round_keep`` of the length: its jumps
+        run between states that already hug the obstacles, and their free
+        motions graze corners the standoff does not see (a box's detours,
+        the safety test: 42 of 120 results clip with every round kept, 13
+        with one round). False when no round was kept.
+        """
+        schedule, distance = self.schedule, self.distance
+        if self.sweep_gain <= schedule.round_gain or len(self.path) < 3:
+            return False
+        current = self.path.length(distance)
+        self.schedule = replace(schedule, jump_bisections=schedule.round_bisections)
+        try:
+            again = self._jump_round(self.path, schedule.dense)
+        except _BlockedInput:            # a piece of the cut path failed its own walk: the path stands
+            return False
+        finally:
+            self.schedule = schedule
+        length = again.length(distance)
+        if length >= current:
+            return False
+        kept, fallback = SegmentPath(list(self.path.states), list(self.path.segs)), self.fallback
+        self.path = again
+        self.fallback = SegmentPath(list(again.states), list(again.segs))
+        self.sweep_gain = 0.0
+        self.corner_cuts(length)
+        if schedule.long_tests and self.long_shortcuts():
+            self.corner_cuts(self.path.length(distance))
+        if self.path.length(distance) > (1.0 - schedule.round_keep) * current:
+            self.path, self.fallback = kept, fallback     # too little for its new tight motions: the path stands
+            return False
+        self.counts.rounds += 1
+        return True
 
     def _cut_corner(self, i):
         """The cut of the corner at vertex ``i``: None or ``(k, p, q)``, ``p`` and ``q`` ``k`` grid states from it along its legs.
