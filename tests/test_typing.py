@@ -1,7 +1,7 @@
 """The public API is typed: every function, method and property reachable from ``ptr_ompl.__all__`` and
-from ``ptr_ompl.postprocessors.__all__`` (the home of ``PathPostProcessor`` and ``register_post_processor``
-since 0.2). Not walked yet: the pure functions of ``ptr_ompl.algorithms`` and ``Budget``, whose parameters
-are not annotated (midpoint_interpolation, pull_vertices, taut_dropin, ...).
+from the ``__all__`` of ``ptr_ompl.algorithms``, ``ptr_ompl.maps`` and ``ptr_ompl.postprocessors``, the
+homes docs/api.md names for the names that moved in 0.2 (``register_post_processor``, the pure
+algorithms, ``Budget``).
 
 Annotations are strings (``from __future__ import annotations``), so the test also resolves them
 with ``typing.get_type_hints``: a misspelt name fails here, not only in mypy.
@@ -16,10 +16,12 @@ from ompl import base as ob
 from ompl import geometric as og
 
 import ptr_ompl
+import ptr_ompl.algorithms
+import ptr_ompl.maps
 import ptr_ompl.postprocessors
 
 # the top level first: a name it exports is walked under its top-level name
-MODULES = (ptr_ompl, ptr_ompl.postprocessors)
+MODULES = (ptr_ompl, ptr_ompl.algorithms, ptr_ompl.maps, ptr_ompl.postprocessors)
 
 # Annotations may name OMPL's modules by their usual aliases (maps import ``og`` only for type checking).
 NAMESPACE = {"ob": ob, "og": og}
@@ -56,7 +58,7 @@ def test_the_walk_finds_the_api():
     # functions, constructors, methods, properties and classmethods, and names inherited from the base class
     for expected in ("load_map", "TautDropIn.__init__", "TautDropIn.rewire", "PostTriangularRewiring.rewire",
                      "PolygonMap.bounds", "PolygonMap.from_file", "PolygonValidityChecker.isValid",
-                     "Stats.__init__", "register_post_processor"):
+                     "Stats.__init__", "register_post_processor", "Budget.grant", "taut_dropin", "check_clearance"):
         assert expected in names
     assert not any(name.startswith("PathError.") for name in names)     # Exception's methods are not ours
 

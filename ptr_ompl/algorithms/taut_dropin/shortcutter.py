@@ -68,16 +68,20 @@ not hit the motion's states), step 2 runs again over the input's vertices only.
 from __future__ import annotations
 
 import heapq
+from collections.abc import Callable, Hashable, Iterable
 from dataclasses import replace
+from typing import TypeVar
 
 from ..budget import Budget, Exhausted
 from ..options import check_int
 from ..stats import Stats
 from ...errors import ParameterError
 from .path import Segment, SegmentPath, path_length
-from .schedule import METRIC
+from .schedule import METRIC, Schedule
 from .standoff import line_distance, standoff_backoff
 from .walk import DiscreteWalker
+
+S = TypeVar("S")     # a state: whatever the caller's is_valid, interpolate and distance take
 
 __all__ = ["Shortcutter", "taut_dropin"]
 
@@ -568,8 +572,12 @@ class Shortcutter:
         return out
 
 
-def taut_dropin(points, is_valid, interpolate, distance, segment_count, *, schedule=METRIC, recheck=1, key=None,
-                budget=None, stats=None, check_motion=None, probe=None, linear=False):
+def taut_dropin(points: Iterable[S], is_valid: Callable[[S], bool], interpolate: Callable[[S, S, float], S],
+                distance: Callable[[S, S], float], segment_count: Callable[[S, S], int], *,
+                schedule: Schedule = METRIC, recheck: int = 1, key: Callable[[S], Hashable] | None = None,
+                budget: Budget | None = None, stats: Stats | None = None,
+                check_motion: Callable[[S, S], bool] | None = None, probe: Callable[[S, S, float], S] | None = None,
+                linear: bool = False) -> list[S]:
     """Shorten a valid path cheaply in validity calls; return the new list of states.
 
     ``points`` are the input states (start and goal are returned as the same
