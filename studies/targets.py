@@ -149,7 +149,10 @@ validity calls; `time`: of the median times (targets: at most 1). `10x`: results
 resolution, TautDropIn / simplifyMax (target: no more). `PTR/rV time`: PTR's median time over
 reduceVertices' (the target on the paper's maps: at most 1). Times are measured in one run on a shared
 machine; lengths and counts are reproducible from the seed, except where a planner is stopped by its time
-limit.
+limit. On the exact polygon checker (`R^2 exact`) simplifyMax calls the exact motion validator, which
+makes few validity calls, while TautDropIn walks OMPL's grid of states through the polygon checker:
+that is not the case it is built for (`simplify_solution` picks `VertexPulling` there), and its calls
+and time in that row compare unlike things.
 
 {table}
 """
