@@ -28,8 +28,10 @@ class CountingChecker:
         return WALL.is_free((state[0], state[1]))
 
 
-def users_setup(seed):
-    """A user's own SimpleSetup on WALL: R^2, a Python callback, OMPL's discrete motion validator, RRT."""
+def users_setup(seed, exact_motions=False):
+    """A user's own SimpleSetup on WALL: R^2, a Python callback, OMPL's discrete motion validator, RRT.
+
+    With ``exact_motions``, an exact motion validator (ptr_ompl's, which never calls the callback)."""
     ptr_ompl.seed_ompl(seed)
     space = ob.RealVectorStateSpace(2)
     space.setBounds(0.0, 100.0)
@@ -38,6 +40,8 @@ def users_setup(seed):
     ss.setStateValidityChecker(checker)
     si = ss.getSpaceInformation()
     si.setStateValidityCheckingResolution(0.005)
+    if exact_motions:
+        si.setMotionValidator(ptr_ompl.PolygonMotionValidator(si, WALL))
     start, goal = si.allocState(), si.allocState()
     start[0], start[1] = WALL.start
     goal[0], goal[1] = WALL.goal
@@ -126,3 +130,15 @@ def test_the_result_is_the_methods_stats_record():
     assert result.motion_checks == result.checks + result.input_checks > 0
     assert result.length_after == pytest.approx(ss.getSolutionPath().length())
     assert result.length_after < result.length_before
+
+
+@pytest.mark.parametrize("method", ["VertexPulling", "MidpointInterpolation", "BidirectionalInterpolation", "PTR"])
+def test_validity_calls_are_every_call_ptr_ompl_made_itself(method):
+    # A user's callback behind an exact motion validator that never calls it: every call the callback sees
+    # is one ptr_ompl made through si.isValid (the input's states, and the new states the methods that make
+    # them test before a motion from or to them), and Stats.validity_calls says it counts them all.
+    ss, checker = users_setup(seed=1, exact_motions=True)
+    calls = checker.calls
+    result = simplify_solution(ss, method=method)
+    assert result.validity_calls == checker.calls - calls > 0
+    assert result.length_after <= result.length_before and WALL.path_free(solution_rows(ss))

@@ -231,12 +231,13 @@ class CheckingCore:
         motion from or to it is taken: once per state (the answers are kept
         with the states, whose ids then stay theirs).
         """
-        is_valid, check = self.si.isValid, self.si.checkMotion
+        is_valid, check, stats = self.si.isValid, self.si.checkMotion, self.stats
         known: dict[int, tuple[object, bool]] = {}
 
         def valid(state) -> bool:
             hit = known.get(id(state))
             if hit is None:
+                stats.validity_calls += 1        # a call ptr_ompl makes itself: Stats.validity_calls counts it
                 hit = known[id(state)] = (state, bool(is_valid(state)))
             return hit[1]
 
