@@ -12,7 +12,8 @@ they cost different things:
   exact segment tests of a polygon map, speculative batched ones included,
   TautDropIn's walks of a motion). ``max_checks`` budgets them.
 * ``validity_calls``: the ``si.isValid`` calls ptr_ompl made itself
-  (TautDropIn's every call; the input's states under lazy validation). The
+  (TautDropIn's every call; the input's states on the generic route; the new
+  states the midpoint methods and VertexPulling test there before a motion). The
   calls OMPL's motion validator makes inside ``si.checkMotion`` are out of
   Python's reach and not counted here. ``max_calls`` budgets them.
 
