@@ -406,7 +406,8 @@ def add_arguments(parser):
     parser.add_argument("--planner", metavar="NAME", default=None,
                         help="an ompl.geometric planner (default RRT; RRTConnect, PRM, KPIECE1, BITstar, ...)")
     parser.add_argument("--budget", nargs="*", type=int, metavar="MAX_CHECKS", default=None,
-                        help="sweep max_checks of the post-processors that take it (no values: "
+                        help="sweep the count budget of the post-processors that take one (max_checks; TautDropIn's max_calls) "
+                        "(no values: "
                         + ", ".join("unlimited" if b is None else str(b) for b in DEFAULT_BUDGETS) + ")")
     parser.add_argument("--json", metavar="FILE", default=None, help="write the results as JSON")
     parser.add_argument("--csv", metavar="FILE", default=None, help="write one row per map, trial and method")
