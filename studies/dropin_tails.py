@@ -82,6 +82,14 @@ What it found (2026-12-25, 2-core machine, variants ``steps round2 partial then-
   and 0.88x with one round. Its first sweep does not tell a round worth keeping from the rest (it saved
   1.46% on the chain's trial 0 and 1.27-1.78% on the doors), so stopping a round early lost the chain's fix.
   More corner sweeps instead (``max_sweeps=10``, ``20``): chain trial 0 1.172; doors max 1.015 -> 1.004.
+* The tails left after the gated second round (``--variants jumps-both-ways both-ways -- ARGS --trials 10
+  --seed 0``; per-trial max, median calls ratio, TautDropIn / jumps-both-ways / both-ways): ``--checker
+  discrete --planner RRTConnect`` 1.192 / 1.130 / 1.192 at 0.48x / 0.60x / 0.96x (map3 trial 7: not the
+  jumps' direction); ``--checker raster --maps maze floorplan --planner RRTConnect`` 1.368 / 1.324 / 1.331
+  at 0.58x / 0.80x / 1.13x (the floor plan's rooms: another route, not the direction); ``--robot panda
+  --planner RRTConnect`` 1.116 / 1.030 / 0.994 at 0.78x / 1.03x / 1.57x; ``--robot panda query=divider``
+  (RRT) 1.326 / 1.052 / 0.981 at 0.75x / 1.04x / 1.62x. On the Panda the direction is the tail, and
+  jumps from both ends remove most of it for about simplifyMax's calls; on the plane it is not.
 """
 
 from __future__ import annotations
