@@ -21,17 +21,15 @@ the machine as loaded. The page ``docs/results-targets.md`` is this command's ``
 from __future__ import annotations
 
 import argparse
-import json
 import statistics
 import sys
 import tempfile
 from pathlib import Path
 
-import numpy as np
-
 from ptr_ompl import cli
+from ptr_ompl.benchmark.report import REFERENCE, per_trial_ratios, versus_reference
+from ptr_ompl.benchmark.run import read_json
 
-REFERENCE = "simplifyMax"
 METHODS = ["TautDropIn", REFERENCE, "PTR", "reduceVertices"]
 
 # name -> the bench's arguments (maps, robot, checker); the issue's list: R^2 discrete and raster, box,
@@ -57,7 +55,7 @@ COLUMNS = ("world", "planner", "solved", "max", "p95", "mean", "inverse max", "l
 
 
 def run_world(args: list[str], planner: str, trials: int, seed: int, time_limit: float, jobs: int = 1) -> dict:
-    """The bench's JSON result of one world under one planner."""
+    """The bench's result of one world under one planner, its trials as TrialRecords (``read_json``)."""
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "bench.json"
         status = cli.main(["bench", *args, "--planner", planner, "--trials", str(trials), "--seed", str(seed),
@@ -65,39 +63,35 @@ def run_world(args: list[str], planner: str, trials: int, seed: int, time_limit:
                            "--json", str(out)])
         if status:
             raise SystemExit(status)
-        return json.loads(out.read_text())
+        return read_json(out)
 
 
 def pooled(result: dict) -> dict:
-    """The world's figures pooled over its maps, from each solved trial's record."""
-    ratios, lengths, calls, times, collide = [], {m: [] for m in METHODS}, {m: [] for m in METHODS}, \
-        {m: [] for m in METHODS}, {m: 0 for m in METHODS}
-    for entry in result["maps"].values():
-        for run in entry["runs"]:
-            got = run["methods"]
-            if not run.get("solved") or any(got.get(m, {}).get("length") is None for m in METHODS):
-                continue
-            ratios.append(got["TautDropIn"]["length"] / got[REFERENCE]["length"])
-            for m in METHODS:
-                lengths[m].append(got[m]["length"])
-                calls[m].append(got[m]["validity_calls"] or 0)
-                times[m].append(got[m]["time_ms"])
-                collide[m] += bool(got[m]["collides_10x"])
-    if not ratios:
+    """The world's figures pooled over its maps, from each solved trial where every method made a path.
+
+    The per-trial figures are the bench's own (:func:`~ptr_ompl.benchmark.report.versus_reference` and
+    :func:`~ptr_ompl.benchmark.report.per_trial_ratios`, given the pooled trials).
+    """
+    solved = [run for entry in result["maps"].values() for run in entry["runs"]
+              if run.solved and all(run.path_record(m) is not None for m in METHODS)]
+    versus = versus_reference(solved, "TautDropIn")
+    if versus is None:
         return {"solved": 0}
-    p95 = float(np.percentile(ratios, 95))        # numpy's linear percentile, as the bench's versus_reference
+    records = {m: [run.path_record(m) for run in solved] for m in METHODS}
 
-    def ratio(values, a, b, how):
-        below = how(values[b])
-        return how(values[a]) / below if below else float("nan")
+    def ratio(key, a, b, how):
+        below = how([getattr(r, key) or 0 for r in records[b]])
+        return how([getattr(r, key) or 0 for r in records[a]]) / below if below else float("nan")
 
-    return {"solved": len(ratios), "max": max(ratios), "p95": p95, "mean": statistics.fmean(ratios),
-            "inverse max": max(1.0 / r for r in ratios),
-            "length": ratio(lengths, "TautDropIn", REFERENCE, statistics.fmean),
-            "calls": ratio(calls, "TautDropIn", REFERENCE, statistics.median),
-            "time": ratio(times, "TautDropIn", REFERENCE, statistics.median),
+    collide = {m: sum(bool(r.collides_10x) for r in records[m]) for m in METHODS}
+    return {"solved": versus["trials"], "max": versus["length_ratio_max"], "p95": versus["length_ratio_p95"],
+            "mean": versus["length_ratio_mean"],
+            "inverse max": max(1.0 / r for _, r in per_trial_ratios(solved, "TautDropIn", "length")),
+            "length": ratio("length", "TautDropIn", REFERENCE, statistics.fmean),
+            "calls": ratio("validity_calls", "TautDropIn", REFERENCE, statistics.median),
+            "time": ratio("time_ms", "TautDropIn", REFERENCE, statistics.median),
             "10x": f"{collide['TautDropIn']} / {collide[REFERENCE]}",
-            "PTR/rV time": ratio(times, "PTR", "reduceVertices", statistics.median)}
+            "PTR/rV time": ratio("time_ms", "PTR", "reduceVertices", statistics.median)}
 
 
 def row(world: str, planner: str, figures: dict) -> list[str]:

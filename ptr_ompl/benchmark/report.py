@@ -26,6 +26,8 @@ __all__ = [
     "format_map_tables",
     "map_targets",
     "versus_ptr",
+    "versus_reference",
+    "per_trial_ratios",
     "write_csv",
     "summarize_budget",
     "outcome_counts",
@@ -193,7 +195,7 @@ def summarize_budget(runs):
 REFERENCE = "simplifyMax"      # the per-trial comparison's reference: OMPL's strongest stock simplifier
 
 
-def _ratios(solved, name, key, reference=REFERENCE):
+def per_trial_ratios(solved, name, key, reference=REFERENCE):
     """Per solved trial where both made a path: (its TrialRecord, ``name``'s ``key`` / the reference's ``key``)."""
     out = []
     for run in solved:
@@ -215,13 +217,13 @@ def versus_reference(solved, name, reference=REFERENCE):
     the largest length ratio, ``worst_problem`` its problem-set problem, None on a map; p95: numpy's
     linear percentile), or None where no trial has both paths.
     """
-    lengths = _ratios(solved, name, "length", reference)
+    lengths = per_trial_ratios(solved, name, "length", reference)
     if not lengths:
         return None
     values = np.array([r for _, r in lengths], dtype=float)
     worst = max(lengths, key=lambda item: item[1])
-    calls = np.array([r for _, r in _ratios(solved, name, "validity_calls", reference)], dtype=float)
-    times = np.array([r for _, r in _ratios(solved, name, "time_ms", reference)], dtype=float)
+    calls = np.array([r for _, r in per_trial_ratios(solved, name, "validity_calls", reference)], dtype=float)
+    times = np.array([r for _, r in per_trial_ratios(solved, name, "time_ms", reference)], dtype=float)
     return {
         "reference": reference,
         "trials": len(lengths),

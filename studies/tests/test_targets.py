@@ -2,19 +2,30 @@
 
 import math
 
+from ptr_ompl.benchmark.records import PathRecord, TrialRecord
 from studies.targets import METHODS, pooled, row
+
+
+def path(length, calls, time_ms, collides):
+    return PathRecord(length=length, time_ms=time_ms, checker_ms=0.0, states=3, motion_checks=None,
+                      validity_calls=calls, valid_exact=True, valid_own=True, collides_10x=collides)
 
 
 def record(lengths, calls=None, times=None, collides=()):
     calls = calls or {m: 100 for m in METHODS}
     times = times or {m: 1.0 for m in METHODS}
-    return {m: {"length": lengths[m], "validity_calls": calls[m], "time_ms": times[m],
-                "collides_10x": m in collides} for m in METHODS}
+    return {m: path(lengths[m], calls[m], times[m], m in collides) for m in METHODS}
+
+
+def trial(k, solved, methods):
+    return TrialRecord(trial=k, seed=k, status=6 if solved else 4, solved=solved, approximate=False,
+                       graph_states=10, raw=path(20.0, 50, 1.0, False), raw_path_sha1=None,
+                       homotopic_length=math.nan, methods=methods)
 
 
 def result(*runs, unsolved=1):
-    records = [{"solved": True, "methods": methods} for methods in runs]
-    records += [{"solved": False, "methods": {}}] * unsolved
+    records = [trial(k, True, methods) for k, methods in enumerate(runs)]
+    records += [trial(len(runs) + k, False, {}) for k in range(unsolved)]
     return {"maps": {"a": {"runs": records[:1]}, "b": {"runs": records[1:]}}}
 
 
