@@ -217,10 +217,8 @@ def _second_round(runner, base):
     if length >= current:
         return base
     runner.path = again
-    fallback = SegmentPath(list(again.states), list(again.segs))
-    runner.corner_cuts(length)
-    if runner.schedule.long_tests and runner.long_shortcuts():
-        runner.corner_cuts(runner.path.length(distance))
+    fallback = again.copy()
+    runner.cuts(length)
     return fallback
 
 
@@ -270,7 +268,7 @@ def _gated_round(runner, base, gain, share=0.0, accept=0.0, dense=None, bisectio
     if jumps - current <= gain * jumps or len(runner.path) < 3:
         return base
     walker, outer, schedule = runner.walker, runner.walker.budget, runner.schedule
-    first = SegmentPath(list(runner.path.states), list(runner.path.segs))
+    first = runner.path.copy()
     if share:
         cap = max(1, int(share * runner.stats.validity_calls))
         if outer.max_count is not None:
@@ -292,10 +290,8 @@ def _gated_round(runner, base, gain, share=0.0, accept=0.0, dense=None, bisectio
         if length >= (1.0 - jgain) * current:
             return base                  # the second jumps found no new route: no second cuts
         runner.path = again
-        fallback = SegmentPath(list(again.states), list(again.segs))
-        runner.corner_cuts(length)
-        if schedule.long_tests and runner.long_shortcuts():
-            runner.corner_cuts(runner.path.length(distance))
+        fallback = again.copy()
+        runner.cuts(length)
     except Exhausted:
         pass
     finally:

@@ -78,6 +78,10 @@ class SegmentPath:
     def __len__(self):
         return len(self.states)
 
+    def copy(self):
+        """A path of the same states and segments that this one's changes in place leave alone."""
+        return SegmentPath(list(self.states), list(self.segs))
+
     def length(self, distance):
         return path_length(self.states, distance)
 

@@ -127,7 +127,7 @@ class Shortcutter:
             self.input_motions()                     # the input is the result: every motion of it tested
             return points
         self._tally("jumps")
-        base = SegmentPath(list(self.path.states), list(self.path.segs))     # the first pass, every motion tested
+        base = self.path.copy()                      # the first pass, every motion tested
         if base.length(distance) > input_length:
             # A jump a -> c is no longer than a -> b -> c wherever the triangle inequality holds in the path's
             # direction (R^n, SE(2), and Dubins too: the curve through b is one way from a to c); the guard
@@ -136,9 +136,7 @@ class Shortcutter:
             return points
         self.fallback = base                         # the gate's: the last round's jumps
         try:
-            self.corner_cuts(base.length(distance))
-            if self.schedule.long_tests and self.long_shortcuts():
-                self.corner_cuts(self.path.length(distance))
+            self.cuts(base.length(distance))
             for _ in range(self.schedule.rounds - 1):
                 if not self.next_round():
                     break
@@ -146,6 +144,13 @@ class Shortcutter:
             self.stats.stopped = self.walker.budget.stopped
         self._tally("cuts")                          # steps 3 and 4, and any next round
         return self.final_gate(self.fallback)
+
+    def cuts(self, length):
+        """Steps 3 and 4 over the path (of ``length``): the corner cuts, then the long shortcuts and, where one
+        was taken, the corner cuts again."""
+        self.corner_cuts(length)
+        if self.schedule.long_tests and self.long_shortcuts():
+            self.corner_cuts(self.path.length(self.distance))
 
     def _tally(self, phase):
         """Charge the validity calls made since the last tally to ``phase`` in ``phase_calls``."""
@@ -357,13 +362,11 @@ class Shortcutter:
         length = again.length(distance)
         if length >= current:
             return False
-        kept, fallback = SegmentPath(list(self.path.states), list(self.path.segs)), self.fallback
+        kept, fallback = self.path.copy(), self.fallback
         self.path = again
-        self.fallback = SegmentPath(list(again.states), list(again.segs))
+        self.fallback = again.copy()
         self.sweep_gain = 0.0
-        self.corner_cuts(length)
-        if schedule.long_tests and self.long_shortcuts():
-            self.corner_cuts(self.path.length(distance))
+        self.cuts(length)
         if self.path.length(distance) > (1.0 - schedule.round_keep) * current:
             self.path, self.fallback = kept, fallback     # too little for its new tight motions: the path stands
             return False
