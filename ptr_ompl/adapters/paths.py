@@ -27,21 +27,32 @@ from .spaces import angle_slots, space_name, state_reader
 __all__ = ["check_path_states", "read_planar_path", "path_to_array", "path_from_array", "write_states"]
 
 
-def _printed_dimension(path):
-    """How many values the path's own space prints for a state (0 when that space was never set up).
+def _first_state_copy(path):
+    """A copy of ``path`` cut to its first state, for printing it with the path's own space.
 
-    A RealVector state does not know its length (reading past it reads foreign
-    memory), but a path prints its states with its own space. Only a one-state
-    copy is printed, so this costs the same for 10 or 100,000 states.
+    ``keepBefore`` finds the state by the space's distance, which an angle
+    outside [-pi, pi) can make negative: more states may be left after it, so
+    a reader takes the first state's lines only.
     """
     first = og.PathGeometric(path)
     first.keepBefore(first.getState(0))
+    return first
+
+
+def _printed_dimension(first):
+    """How many values the space of ``first`` (a one-state path) prints for a state (0 when it was never set up).
+
+    A RealVector state does not know its length (reading past it reads foreign
+    memory), but a path prints its states with its own space. Only a one-state
+    path is printed (:func:`_first_state_copy`), so the printing costs the same
+    for 10 or 100,000 states.
+    """
     return len(repr(first).split("\n", 1)[0].split())
 
 
-def _check_dimension(si, path):
+def _check_dimension(si, first):
     space = si.getStateSpace()
-    values = _printed_dimension(path)
+    values = _printed_dimension(first)
     if values and values != space.getDimension():
         raise PathError(
             f"the path's states have {values} coordinate(s), but this post-processor's space "
@@ -51,15 +62,16 @@ def _check_dimension(si, path):
     return values
 
 
-def _check_value_count(si, path):
+def _check_value_count(si, first):
     """PathError unless the path's own space prints as many values a state as ``si``'s space does.
 
     The one check that runs before ``si`` touches a foreign state: a compound
     of 4 SO(2) angles given to a compound of 5 has the same state type, and
     ``si.distance`` on it reads past the state (the interpreter died, exit
-    139). Spaces that were never set up print nothing and pass.
+    139). Spaces that were never set up print nothing and pass. ``first``:
+    the path cut to its first state (:func:`_first_state_copy`).
     """
-    values = _printed_dimension(path)
+    values = _printed_dimension(first)
     if not values:
         return
     own = og.PathGeometric(si)
@@ -78,8 +90,9 @@ _LAYOUTS: dict[int, tuple[object, list[str] | None]] = {}     # id(space) -> (sp
 _NUMBER = re.compile(r"[-+]?(?:nan|inf|\d+\.?\d*(?:e[-+]?\d+)?)", re.IGNORECASE)
 
 
-def _printed_structure(path):
-    """How the path's own space prints its first state, its values replaced by ``#`` (None where it cannot be read).
+def _printed_structure(first):
+    """How the space of ``first`` (the path cut to its first state: :func:`_first_state_copy`) prints that state,
+    its values replaced by ``#`` (None where it cannot be read).
 
     A compound state does not know its own layout from Python: ``state[i]``
     past its component count reads foreign memory (the interpreter dies), and
@@ -87,7 +100,7 @@ def _printed_structure(path):
     type and values with the path's own space (``Compound state [``,
     ``SO2State [0.5]``, ``RealVectorState [1 2]``, ``]``), to the C++
     stdout: it is read from file descriptor 1, redirected to a temporary file
-    for the call. A one-state copy is printed, so this costs the same for any
+    for the call. A one-state path is printed, so this costs the same for any
     path length (0.15-0.3 ms measured here on a loaded 2-core machine; the
     space's own layout is printed once and kept). Only compound paths pay it. What another
     thread writes to file descriptor 1 in that window lands in the capture
@@ -95,8 +108,6 @@ def _printed_structure(path):
     read once more before the path is refused).
     """
     global _CAPTURE
-    first = og.PathGeometric(path)
-    first.keepBefore(first.getState(0))
     with _PRINTING:
         if _CAPTURE is None:
             _CAPTURE = tempfile.TemporaryFile()     # one file for the process: opening one costs ~0.1 ms
@@ -117,8 +128,8 @@ def _printed_structure(path):
             os.close(saved)
         out.seek(0)
         text = out.read().decode("utf-8", "replace")
-    # the first state's lines (keepBefore measures with the space's distance, which an unnormalised angle can
-    # make negative: more states may follow): a line that ends with "[" opens a compound, "]" closes one
+    # the first state's lines (more states may follow: _first_state_copy): a line that ends with "[" opens a
+    # compound, "]" closes one
     lines = text.split(" states\n", 1)[-1].strip().splitlines()
     first_state, depth = [], 0
     for line in lines:
@@ -130,15 +141,15 @@ def _printed_structure(path):
     return first_state
 
 
-def _check_structure(si, path):
+def _check_structure(si, first):
     """PathError unless the path's own space lays a state out as ``si``'s space does (a compound's components).
 
     The one check that runs before ``si`` touches a state of a generic
     compound space: a compound (SO(2), R^2) given to (R^2, SO(2)) has as many
     values and the same state type, and ``si.distance`` on it crashed the
-    interpreter.
+    interpreter. ``first``: the path cut to its first state (:func:`_first_state_copy`).
     """
-    theirs = _printed_structure(path)
+    theirs = _printed_structure(first)
     if theirs is None:
         return
     space = si.getStateSpace()
@@ -153,7 +164,7 @@ def _check_structure(si, path):
             _LAYOUTS.clear()
         _LAYOUTS[id(space)] = (space, ours)     # the space is kept: its id is never another's
     if theirs != ours:
-        theirs = _printed_structure(path)       # once more: another thread may have printed into the capture
+        theirs = _printed_structure(first)      # once more: another thread may have printed into the capture
     if theirs != ours and theirs is not None:
         raise PathError(
             f"the path's states are laid out as {' '.join(theirs)}, but this post-processor's space "
@@ -202,12 +213,13 @@ def check_path_states(si, path):
     space = si.getStateSpace()
     reference = type(si.allocState())
     if path.getStateCount():
+        first = _first_state_copy(path)         # one copy for every check that prints a state
         if isinstance(space, ob.RealVectorStateSpace):
-            _check_dimension(si, path)
+            _check_dimension(si, first)
         else:
-            _check_value_count(si, path)
+            _check_value_count(si, first)
             if reference is ob.CompoundState:
-                _check_structure(si, path)
+                _check_structure(si, first)
     read, angles = state_reader(space), angle_slots(space)
     states = path.getStates()
     if read is not None and states:
@@ -256,7 +268,7 @@ def read_planar_path(si, path):
     states = path.getStates()
     if not states:
         return np.zeros((0, 2))
-    dimension = _check_dimension(si, path)
+    dimension = _check_dimension(si, _first_state_copy(path))
     _check_type(si, states[0], 0)
     # One flat list of Python floats, then one array: numpy's per-row conversion costs more than
     # the OMPL reads on a 20-state path (measured ~65 -> ~35 us on map3's RRT paths).
